@@ -1,0 +1,1 @@
+turnlab_module(common PUBLIC_DEPS Eigen3::Eigen)

@@ -1,0 +1,141 @@
+// Parameters of the ego car (a mid-size sedan by default, DESIGN.md "The ego vehicle") and of its
+// trajectory-tracking controller. SI units; the reference point is the rear-axle centre.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/angles.h"
+#include "common/fields.h"
+#include "common/vehicle_state.h"
+
+namespace turnlab::vehicles {
+
+struct VehicleParams {
+  // geometry
+  double length_m = 4.8;         // [m] bumper to bumper
+  double width_m = 1.85;         // [m]
+  double height_m = 1.45;        // [m]
+  double wheelbase_m = 2.8;      // [m]
+  double track_m = 1.6;          // [m]
+  double rear_overhang_m = 1.0;  // [m] rear bumper to rear axle
+  double wheel_radius_m = 0.33;  // [m]
+  // mass
+  double mass_kg = 1500.0;  // [kg]
+  double cg_height_m = 0.55;  // [m] centre of mass above ground
+  // steering and longitudinal limits
+  double max_steer_rad = DegToRad(35.0);  // [rad] road-wheel angle
+  double max_steer_rate_radps = 0.7;      // [rad/s] steering actuator rate at the road wheel
+  double max_accel_mps2 = 3.0;            // [m/s^2] traction limit of the powertrain
+  double max_decel_mps2 = 8.0;            // [m/s^2] service brake limit
+  // tyres and suspension (Bullet btRaycastVehicle; see DEPENDENCIES.md)
+  double tyre_friction = 1.0;                // [-] frictionSlip, acts as tyre mu
+  double suspension_stiffness = 20.0;        // [1/s^2] per unit chassis mass
+  double suspension_compression = 2.7;       // [1/s] damping per unit mass
+  double suspension_relaxation = 4.5;        // [1/s]
+  double suspension_rest_length_m = 0.30;    // [m]
+  double suspension_max_travel_m = 0.20;     // [m]
+  double suspension_max_force_n = 20000.0;   // [N]
+  double roll_influence = 0.1;               // [-]
+  // resistances (Bullet applies none)
+  double rolling_resistance = 0.012;  // [-] coefficient times weight
+  double drag_area_m2 = 0.65;         // [m^2] Cd * frontal area
+
+  VehicleBox box() const { return {length_m, width_m}; }
+  /// Offset from the rear axle to the footprint centre along the heading [m].
+  double center_offset_m() const { return length_m / 2.0 - rear_overhang_m; }
+  /// Largest path curvature the steering can hold [1/m], with a 10 % margin (DESIGN.md step 5).
+  double max_curvature() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"length_m", "m", "bumper-to-bumper length", Range::Positive()}, length_m);
+    v(FieldInfo{"width_m", "m", "body width", Range::Positive()}, width_m);
+    v(FieldInfo{"height_m", "m", "body height", Range::Positive()}, height_m);
+    v(FieldInfo{"wheelbase_m", "m", "axle-to-axle distance", Range::Positive()}, wheelbase_m);
+    v(FieldInfo{"track_m", "m", "distance between left and right wheels", Range::Positive()},
+      track_m);
+    v(FieldInfo{"rear_overhang_m", "m", "rear bumper to rear axle", Range::NonNegative()},
+      rear_overhang_m);
+    v(FieldInfo{"wheel_radius_m", "m", "tyre radius", Range::Positive()}, wheel_radius_m);
+    v(FieldInfo{"mass_kg", "kg", "vehicle mass", Range::Positive()}, mass_kg);
+    v(FieldInfo{"cg_height_m", "m", "centre of mass above the ground", Range::Positive()},
+      cg_height_m);
+    v(FieldInfo{"max_steer_rad", "rad", "largest road-wheel angle", Range{0.0, 1.2, true, false}},
+      max_steer_rad);
+    v(FieldInfo{"max_steer_rate_radps", "rad/s", "steering rate at the road wheel",
+                Range::Positive()},
+      max_steer_rate_radps);
+    v(FieldInfo{"max_accel_mps2", "m/s^2", "largest drive acceleration", Range::Positive()},
+      max_accel_mps2);
+    v(FieldInfo{"max_decel_mps2", "m/s^2", "largest braking deceleration", Range::Positive()},
+      max_decel_mps2);
+    v(FieldInfo{"tyre_friction", "", "tyre friction coefficient (Bullet frictionSlip)",
+                Range::Positive()},
+      tyre_friction);
+    v(FieldInfo{"suspension_stiffness", "1/s^2", "spring rate per unit chassis mass",
+                Range::Positive()},
+      suspension_stiffness);
+    v(FieldInfo{"suspension_compression", "1/s", "compression damping per unit mass",
+                Range::Positive()},
+      suspension_compression);
+    v(FieldInfo{"suspension_relaxation", "1/s", "rebound damping per unit mass",
+                Range::Positive()},
+      suspension_relaxation);
+    v(FieldInfo{"suspension_rest_length_m", "m", "spring rest length", Range::Positive()},
+      suspension_rest_length_m);
+    v(FieldInfo{"suspension_max_travel_m", "m", "largest spring travel", Range::Positive()},
+      suspension_max_travel_m);
+    v(FieldInfo{"suspension_max_force_n", "N", "largest spring force", Range::Positive()},
+      suspension_max_force_n);
+    v(FieldInfo{"roll_influence", "", "share of lateral force that rolls the body",
+                Range::Closed(0.0, 1.0)},
+      roll_influence);
+    v(FieldInfo{"rolling_resistance", "", "rolling-resistance coefficient",
+                Range::NonNegative()},
+      rolling_resistance);
+    v(FieldInfo{"drag_area_m2", "m^2", "drag coefficient times frontal area",
+                Range::NonNegative()},
+      drag_area_m2);
+  }
+};
+
+/// Gains of the trajectory-tracking controller (lateral + longitudinal). These are parameters of
+/// tracking-error studies.
+struct ControllerParams {
+  // lateral
+  double lookahead_min_m = 3.0;   // [m] shortest look-ahead distance
+  double lookahead_time_s = 0.5;  // [s] look-ahead grows with speed: l = max(min, v * time)
+  double lateral_gain = 1.0;      // [-] gain on the cross-track error (Stanley-type term)
+  double heading_gain = 1.0;      // [-] gain on the heading error
+  // longitudinal
+  double speed_kp = 1.0;    // [1/s] on speed error
+  double speed_ki = 0.1;    // [1/s^2] on the speed-error integral
+  double station_kp = 0.5;  // [1/s^2] on station error
+  double accel_feedforward = 1.0;  // [-] weight of the planned acceleration
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"lookahead_min_m", "m", "shortest look-ahead distance", Range::Positive()},
+      lookahead_min_m);
+    v(FieldInfo{"lookahead_time_s", "s", "look-ahead time (distance = speed * time)",
+                Range::NonNegative()},
+      lookahead_time_s);
+    v(FieldInfo{"lateral_gain", "", "gain on the cross-track error", Range::NonNegative()},
+      lateral_gain);
+    v(FieldInfo{"heading_gain", "", "gain on the heading error", Range::NonNegative()},
+      heading_gain);
+    v(FieldInfo{"speed_kp", "1/s", "proportional gain on speed error", Range::NonNegative()},
+      speed_kp);
+    v(FieldInfo{"speed_ki", "1/s^2", "integral gain on speed error", Range::NonNegative()},
+      speed_ki);
+    v(FieldInfo{"station_kp", "1/s^2", "proportional gain on station error",
+                Range::NonNegative()},
+      station_kp);
+    v(FieldInfo{"accel_feedforward", "", "weight of the planned acceleration",
+                Range::Closed(0.0, 2.0)},
+      accel_feedforward);
+  }
+};
+
+}  // namespace turnlab::vehicles
