@@ -1,0 +1,39 @@
+// Bezier curves of any degree n over planar control points P_0..P_n:
+//   B(tau) = sum_k C(n,k) (1 - tau)^(n-k) tau^k P_k,  tau in [0, 1]   (paper eq. 12 for n = 4).
+// Positions in the world frame [m]; derivatives are with respect to tau (units m per unit tau);
+// signed curvature [1/m] is positive turning left (counter-clockwise), as in common/path.h.
+#pragma once
+
+#include <vector>
+
+#include "common/path.h"
+#include "common/vec2.h"
+
+namespace turnlab {
+
+struct BezierCurve {
+  std::vector<Vec2> control;  // P_0..P_n, at least one point
+
+  int degree() const { return static_cast<int>(control.size()) - 1; }
+
+  /// B(tau) by de Casteljau's algorithm (stable for tau in [0, 1]; extrapolates outside).
+  Vec2 Evaluate(double tau) const;
+  /// The `order`-th derivative (order >= 0) as a Bezier curve of degree n - order, with control
+  /// points n!/(n-order)! times the order-th forward differences. Beyond the degree it is the
+  /// zero curve {(0, 0)}.
+  BezierCurve Derivative(int order = 1) const;
+  /// Signed curvature Cross(B', B'') / |B'|^3 at tau [1/m]; 0 where B' vanishes.
+  double Curvature(double tau) const;
+  /// Samples the curve at `samples` + 1 equally spaced tau into a Path whose headings and
+  /// curvatures come from the exact derivatives (Path::FromCurve). Precondition: samples >= 1.
+  Path ToPath(int samples) const;
+};
+
+/// Bernstein basis value C(n,k) (1 - tau)^(n-k) tau^k.
+double Bernstein(int n, int k, double tau);
+/// All n + 1 Bernstein basis values of degree n at tau, written to out[0..n].
+void BernsteinBasis(int n, double tau, double* out);
+/// Binomial coefficient C(n, k) as a double (0 outside 0 <= k <= n).
+double Binomial(int n, int k);
+
+}  // namespace turnlab
