@@ -1,0 +1,45 @@
+// The Intelligent Driver Model (Treiber, Hennecke, Helbing 2000) with DESIGN.md defaults.
+#pragma once
+
+#include <limits>
+
+#include "common/fields.h"
+
+namespace turnlab::world {
+
+struct IdmParams {
+  double desired_speed_mps = 13.9;  // v0 [m/s]
+  double time_headway_s = 1.5;      // T [s]
+  double max_accel_mps2 = 1.0;      // a [m/s^2]
+  double comfort_decel_mps2 = 1.5;  // b [m/s^2]
+  double min_gap_m = 2.0;           // s0 [m]
+  double exponent = 4.0;            // delta [-]
+  double max_decel_mps2 = 8.0;      // [m/s^2] physical limit the deceleration is clamped at
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"desired_speed_mps", "m/s", "IDM desired speed v0", Range::Positive()},
+      desired_speed_mps);
+    v(FieldInfo{"time_headway_s", "s", "IDM safe time headway T", Range::Positive()},
+      time_headway_s);
+    v(FieldInfo{"max_accel_mps2", "m/s^2", "IDM maximum acceleration a", Range::Positive()},
+      max_accel_mps2);
+    v(FieldInfo{"comfort_decel_mps2", "m/s^2", "IDM comfortable deceleration b",
+                Range::Positive()},
+      comfort_decel_mps2);
+    v(FieldInfo{"min_gap_m", "m", "IDM standstill gap s0", Range::NonNegative()}, min_gap_m);
+    v(FieldInfo{"exponent", "", "IDM acceleration exponent delta", Range::Positive()}, exponent);
+    v(FieldInfo{"max_decel_mps2", "m/s^2", "physical deceleration limit", Range::Positive()},
+      max_decel_mps2);
+  }
+};
+
+inline constexpr double kNoLeader = std::numeric_limits<double>::infinity();
+
+/// IDM acceleration [m/s^2] of a vehicle at speed v [m/s] with desired speed v0 [m/s], behind a
+/// leader at bumper-to-bumper gap [m] moving at leader_speed [m/s] (gap = kNoLeader for a free
+/// road). Clamped below at -max_decel_mps2. A non-positive gap gives the full deceleration.
+double IdmAcceleration(double v, double v0, double gap, double leader_speed,
+                       const IdmParams& p);
+
+}  // namespace turnlab::world
