@@ -21,7 +21,7 @@ struct VehicleParams {
   double rear_overhang_m = 1.0;  // [m] rear bumper to rear axle
   double wheel_radius_m = 0.33;  // [m]
   // mass
-  double mass_kg = 1500.0;  // [kg]
+  double mass_kg = 1500.0;    // [kg]
   double cg_height_m = 0.55;  // [m] centre of mass above ground
   // steering and longitudinal limits
   double max_steer_rad = DegToRad(35.0);  // [rad] road-wheel angle
@@ -29,14 +29,14 @@ struct VehicleParams {
   double max_accel_mps2 = 3.0;            // [m/s^2] traction limit of the powertrain
   double max_decel_mps2 = 8.0;            // [m/s^2] service brake limit
   // tyres and suspension (Bullet btRaycastVehicle; see DEPENDENCIES.md)
-  double tyre_friction = 1.0;                // [-] frictionSlip, acts as tyre mu
-  double suspension_stiffness = 20.0;        // [1/s^2] per unit chassis mass
-  double suspension_compression = 2.7;       // [1/s] damping per unit mass
-  double suspension_relaxation = 4.5;        // [1/s]
-  double suspension_rest_length_m = 0.30;    // [m]
-  double suspension_max_travel_m = 0.20;     // [m]
-  double suspension_max_force_n = 20000.0;   // [N]
-  double roll_influence = 0.1;               // [-]
+  double tyre_friction = 1.0;               // [-] frictionSlip, acts as tyre mu
+  double suspension_stiffness = 20.0;       // [1/s^2] per unit chassis mass
+  double suspension_compression = 2.7;      // [1/s] damping per unit mass
+  double suspension_relaxation = 4.5;       // [1/s]
+  double suspension_rest_length_m = 0.30;   // [m]
+  double suspension_max_travel_m = 0.20;    // [m]
+  double suspension_max_force_n = 20000.0;  // [N]
+  double roll_influence = 0.1;              // [-]
   // resistances (Bullet applies none)
   double rolling_resistance = 0.012;  // [-] coefficient times weight
   double drag_area_m2 = 0.65;         // [m^2] Cd * frontal area
@@ -79,8 +79,7 @@ struct VehicleParams {
     v(FieldInfo{"suspension_compression", "1/s", "compression damping per unit mass",
                 Range::Positive()},
       suspension_compression);
-    v(FieldInfo{"suspension_relaxation", "1/s", "rebound damping per unit mass",
-                Range::Positive()},
+    v(FieldInfo{"suspension_relaxation", "1/s", "rebound damping per unit mass", Range::Positive()},
       suspension_relaxation);
     v(FieldInfo{"suspension_rest_length_m", "m", "spring rest length", Range::Positive()},
       suspension_rest_length_m);
@@ -91,11 +90,9 @@ struct VehicleParams {
     v(FieldInfo{"roll_influence", "", "share of lateral force that rolls the body",
                 Range::Closed(0.0, 1.0)},
       roll_influence);
-    v(FieldInfo{"rolling_resistance", "", "rolling-resistance coefficient",
-                Range::NonNegative()},
+    v(FieldInfo{"rolling_resistance", "", "rolling-resistance coefficient", Range::NonNegative()},
       rolling_resistance);
-    v(FieldInfo{"drag_area_m2", "m^2", "drag coefficient times frontal area",
-                Range::NonNegative()},
+    v(FieldInfo{"drag_area_m2", "m^2", "drag coefficient times frontal area", Range::NonNegative()},
       drag_area_m2);
   }
 };
@@ -109,10 +106,16 @@ struct ControllerParams {
   double lateral_gain = 1.0;      // [-] gain on the cross-track error (Stanley-type term)
   double heading_gain = 1.0;      // [-] gain on the heading error
   // longitudinal
-  double speed_kp = 1.0;    // [1/s] on speed error
-  double speed_ki = 0.1;    // [1/s^2] on the speed-error integral
-  double station_kp = 0.5;  // [1/s^2] on station error
-  double accel_feedforward = 1.0;  // [-] weight of the planned acceleration
+  double speed_kp = 1.0;                // [1/s] on speed error
+  double speed_ki = 0.1;                // [1/s^2] on the speed-error integral
+  double station_kp = 0.5;              // [1/s^2] on station error
+  double accel_feedforward = 1.0;       // [-] weight of the planned acceleration
+  double speed_integral_limit_m = 2.0;  // [m] bound on the speed-error integral (anti-windup)
+  double station_error_limit_m = 3.0;   // [m] bound on the station error fed back
+  // standstill
+  double stop_speed_mps = 0.05;     // [m/s] reference speed below which the reference stands
+  double stop_station_tol_m = 0.5;  // [m] station error within which the car has arrived
+  double hold_decel_mps2 = 3.0;     // [m/s^2] firm brake commanded to stop and hold
 
   template <class V>
   void VisitFields(V&& v) {
@@ -129,12 +132,26 @@ struct ControllerParams {
       speed_kp);
     v(FieldInfo{"speed_ki", "1/s^2", "integral gain on speed error", Range::NonNegative()},
       speed_ki);
-    v(FieldInfo{"station_kp", "1/s^2", "proportional gain on station error",
-                Range::NonNegative()},
+    v(FieldInfo{"station_kp", "1/s^2", "proportional gain on station error", Range::NonNegative()},
       station_kp);
     v(FieldInfo{"accel_feedforward", "", "weight of the planned acceleration",
                 Range::Closed(0.0, 2.0)},
       accel_feedforward);
+    v(FieldInfo{"speed_integral_limit_m", "m", "bound on the speed-error integral",
+                Range::NonNegative()},
+      speed_integral_limit_m);
+    v(FieldInfo{"station_error_limit_m", "m", "bound on the station error fed back",
+                Range::NonNegative()},
+      station_error_limit_m);
+    v(FieldInfo{"stop_speed_mps", "m/s", "reference speed below which the reference stands still",
+                Range::NonNegative()},
+      stop_speed_mps);
+    v(FieldInfo{"stop_station_tol_m", "m", "station error within which the car has arrived",
+                Range::NonNegative()},
+      stop_station_tol_m);
+    v(FieldInfo{"hold_decel_mps2", "m/s^2", "firm brake commanded to stop and hold",
+                Range::Positive()},
+      hold_decel_mps2);
   }
 };
 
