@@ -416,7 +416,11 @@ RaycastVehicle& BulletWorld::AddEgo(const VehicleParams& p, const VehicleState& 
   e.chassis = std::make_unique<btRigidBody>(ci);
   e.chassis->setActivationState(DISABLE_DEACTIVATION);
   const Vec2 v_com = h * start.speed + Perp(h) * (yaw_rate0 * L / 2);
-  e.chassis->setLinearVelocity(btVector3(v_com.x, v_com.y, 0.0));
+  // Bullet integrates the position with the velocity after gravity and before the suspension
+  // impulse of the substep; at rest the velocity read between substeps is therefore +g*h
+  // upwards. Starting with that value starts exactly at equilibrium (no drop).
+  const double sub_dt = w.dt / w.substeps;
+  e.chassis->setLinearVelocity(btVector3(v_com.x, v_com.y, kGravity * sub_dt));
   e.chassis->setAngularVelocity(btVector3(0.0, 0.0, yaw_rate0));
   w.world->addRigidBody(e.chassis.get(), kEgoGroup, kGroundGroup | kBoxGroup);
 
@@ -434,7 +438,6 @@ RaycastVehicle& BulletWorld::AddEgo(const VehicleParams& p, const VehicleState& 
   const btVector3 down(0, 0, -1), axle(0, -1, 0);
   const double xs[4] = {L / 2, L / 2, -L / 2, -L / 2};
   const double ys[4] = {p.track_m / 2, -p.track_m / 2, p.track_m / 2, -p.track_m / 2};
-  const double sub_dt = w.dt / w.substeps;
   for (int i = 0; i < 4; ++i) {
     btWheelInfo& wheel =
         e.vehicle->addWheel(btVector3(xs[i], ys[i], hard_z), down, axle, p.suspension_rest_length_m,

@@ -33,8 +33,8 @@ TEST(BulletWorld, EgoStartsSettledAtItsStartState) {
     max_drift = std::max(max_drift, Distance(ego.state().position, start.position));
   }
   std::printf("settled start: max body height change %.2e m, drift %.2e m\n", max_dz, max_drift);
-  EXPECT_LT(max_dz, 0.005);
-  EXPECT_LT(max_drift, 0.005);
+  EXPECT_LT(max_dz, 1e-4);
+  EXPECT_LT(max_drift, 1e-4);
   EXPECT_NEAR(ego.state().yaw, start.yaw, 1e-4);
   EXPECT_NEAR(world.time(), 2.0, 1e-12);
 }
@@ -42,26 +42,35 @@ TEST(BulletWorld, EgoStartsSettledAtItsStartState) {
 TEST(BulletWorld, EgoKeepsItsStartSpeedWithZeroAccelCommand) {
   BulletWorld world;
   RaycastVehicle& ego = world.AddEgo(VehicleParams{}, StartAt(10.0));
-  double min_v = 1e9, max_v = 0.0;
+  double min_v = 1e9, max_v = 0.0, max_dz = 0.0;
+  const double z0 = ego.chassis_pose().z;
   for (int i = 0; i < 300; ++i) {
     ego.SetControls({0.0, 0.0});
     world.Step();
     min_v = std::min(min_v, ego.state().speed);
     max_v = std::max(max_v, ego.state().speed);
+    max_dz = std::max(max_dz, std::abs(ego.chassis_pose().z - z0));
   }
-  std::printf("cruise at 10 m/s, accel 0: speed in [%.4f, %.4f], x after 3 s %.3f m\n", min_v,
-              max_v, ego.state().position.x);
+  std::printf(
+      "cruise at 10 m/s, accel 0: speed in [%.4f, %.4f], x after 3 s %.3f m, max body "
+      "height change %.2e m\n",
+      min_v, max_v, ego.state().position.x, max_dz);
+  EXPECT_LT(max_dz, 1e-3);  // started settled: no drop or bounce
   EXPECT_NEAR(min_v, 10.0, 0.05);
   EXPECT_NEAR(max_v, 10.0, 0.05);
   EXPECT_NEAR(ego.state().position.x, 30.0, 0.1);
   EXPECT_NEAR(ego.state().position.y, 0.0, 0.01);
 }
 
-TEST(BulletWorld, SteadyStateYawRateAt5MpsMatchesKinematicBicycleWithin3Percent) {
+// Mean yaw rate and speed of the Bullet car held at 5 m/s with a fixed steering angle `delta`,
+// over 10..15 s, and the kinematic bicycle's v tan(delta) / L at that speed.
+struct YawRates {
+  double bullet = 0.0, kinematic = 0.0, speed = 0.0, steer = 0.0;
+};
+YawRates SteadyYawRate(double delta) {
   BulletWorld world;
   VehicleParams p;
   RaycastVehicle& ego = world.AddEgo(p, StartAt(5.0));
-  const double delta = 0.2;  // [rad], radius 13.8 m
   double sum_rate = 0.0, sum_v = 0.0;
   int n = 0;
   for (int i = 0; i < 1500; ++i) {
@@ -74,16 +83,26 @@ TEST(BulletWorld, SteadyStateYawRateAt5MpsMatchesKinematicBicycleWithin3Percent)
       ++n;
     }
   }
-  const double rate = sum_rate / n, v = sum_v / n;
-  const double kinematic = v * std::tan(delta) / p.wheelbase_m;
-  const double err = (rate - kinematic) / kinematic;
-  std::printf(
-      "yaw rate at %.3f m/s, delta %.2f rad: bullet %.5f rad/s, kinematic %.5f rad/s, "
-      "error %+.2f %%\n",
-      v, delta, rate, kinematic, 100.0 * err);
-  EXPECT_NEAR(v, 5.0, 0.05);
-  EXPECT_LT(std::abs(err), 0.03);
-  EXPECT_DOUBLE_EQ(ego.state().steer, delta);
+  YawRates r;
+  r.bullet = sum_rate / n;
+  r.speed = sum_v / n;
+  r.kinematic = r.speed * std::tan(delta) / p.wheelbase_m;
+  r.steer = ego.state().steer;
+  return r;
+}
+
+TEST(BulletWorld, SteadyStateYawRateAt5MpsMatchesKinematicBicycleWithin3Percent) {
+  for (const double delta : {0.2, -0.1}) {  // radius 13.8 m left, 27.9 m right
+    const YawRates r = SteadyYawRate(delta);
+    const double err = (r.bullet - r.kinematic) / r.kinematic;
+    std::printf(
+        "yaw rate at %.3f m/s, delta %+.2f rad: bullet %+.5f rad/s, kinematic %+.5f rad/s, "
+        "error %+.2f %%\n",
+        r.speed, delta, r.bullet, r.kinematic, 100.0 * err);
+    EXPECT_NEAR(r.speed, 5.0, 0.05);
+    EXPECT_LT(std::abs(err), 0.03) << delta;
+    EXPECT_DOUBLE_EQ(r.steer, delta);
+  }
 }
 
 TEST(BulletWorld, BrakingFrom10MpsStopsNearVSquaredOver2aAndStandsStill) {
@@ -221,6 +240,19 @@ TEST(BulletWorld, WheelPosesSitOnTheGroundAtTheAxles) {
     EXPECT_NEAR(w[i].z, p.wheel_radius_m, 2e-3) << i;
   }
   EXPECT_TRUE(ego.IsHealthy());
+}
+
+TEST(BulletWorld, NonFiniteCommandsAreIgnoredAndTheCarStaysHealthy) {
+  BulletWorld world;
+  RaycastVehicle& ego = world.AddEgo(VehicleParams{}, StartAt(5.0));
+  for (int i = 0; i < 100; ++i) {
+    ego.SetControls({std::nan(""), std::nan("")});
+    world.Step();
+  }
+  EXPECT_TRUE(ego.IsHealthy());
+  EXPECT_TRUE(IsFinite(ego.state()));
+  EXPECT_NEAR(ego.state().speed, 5.0, 0.01);  // NaN accel acts as 0: keep speed
+  EXPECT_DOUBLE_EQ(ego.state().steer, 0.0);
 }
 
 TEST(BulletWorld, SecondEgoAndBadParamsAreRejected) {
