@@ -1,0 +1,92 @@
+// A scenario: everything one run needs, as loaded and validated from a YAML file
+// (docs/scenario-format.md). It aggregates the parameter structs of every module, which is
+// why it lives in sim/ rather than world/.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/fields.h"
+#include "planner/gap_acceptance.h"
+#include "vehicles/vehicle_params.h"
+#include "world/intersection.h"
+#include "world/traffic.h"
+
+namespace turnlab::sim {
+
+struct EgoSpec {
+  double distance_to_stop_line_m = 25.0;  // [m] front bumper before the stop line at t = 0
+  double speed_mps = 8.0;                 // [m/s] initial speed
+  vehicles::VehicleParams vehicle;
+  vehicles::ControllerParams controller;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"distance_to_stop_line_m", "m", "front bumper before the stop line at t = 0",
+                Range::Closed(0.0, 140.0)},
+      distance_to_stop_line_m);
+    v(FieldInfo{"speed_mps", "m/s", "initial speed", Range::Closed(0.0, 20.0)}, speed_mps);
+    v.Section("vehicle", "the ego car (Bullet raycast vehicle and bicycle model)", vehicle);
+    v.Section("controller", "trajectory-tracking controller", controller);
+  }
+};
+
+struct PlannerSpec {
+  std::string name = "gap";  // which planner runs the ego
+  planner::GapAcceptanceOptions gap;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"name", "", "planner that drives the ego", Range::Any(), {"gap"}}, name);
+    v.Section("gap", "gap-acceptance baseline", gap);
+  }
+};
+
+struct SimulationSpec {
+  double physics_dt_s = 0.01;   // [s] fixed physics step (100 Hz)
+  double planning_dt_s = 0.1;   // [s] planning period (10 Hz)
+  double record_dt_s = 0.1;     // [s] tracks.csv period (10 Hz)
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"physics_dt_s", "s", "fixed physics step", Range::Closed(0.001, 0.02)},
+      physics_dt_s);
+    v(FieldInfo{"planning_dt_s", "s", "planning period", Range::Closed(0.02, 1.0)},
+      planning_dt_s);
+    v(FieldInfo{"record_dt_s", "s", "recording period of tracks.csv", Range::Closed(0.01, 1.0)},
+      record_dt_s);
+  }
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  std::string source;  // file it was loaded from ("<embedded>" for built-in text)
+  int seed = 1;
+  double duration_s = 60.0;  // [s] simulated time before a timeout
+  world::IntersectionParams intersection;
+  world::TrafficParams traffic;
+  EgoSpec ego;
+  PlannerSpec planner;
+  SimulationSpec simulation;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"name", "", "scenario name, used in outputs"}, name);
+    v(FieldInfo{"seed", "", "seed of every random stream of the run",
+                Range::Closed(0, 2147483647)},
+      seed);
+    v(FieldInfo{"duration_s", "s", "simulated time before the run times out",
+                Range::Closed(1.0, 3600.0)},
+      duration_s);
+    v.Section("intersection", "geometry of the intersection", intersection);
+    v.Section("traffic", "oncoming traffic", traffic);
+    v.Section("ego", "the ego vehicle and its start", ego);
+    v.Section("planner", "the left-turn planner", planner);
+    v.Section("simulation", "time steps", simulation);
+  }
+
+  /// All validation messages (fields and cross-field rules), prefixed with their field paths.
+  std::vector<std::string> Validate() const;
+};
+
+}  // namespace turnlab::sim

@@ -1,0 +1,32 @@
+// The simulation loop (DESIGN.md "Data flow of one run"): fixed 100 Hz physics, 10 Hz planning
+// through the Planner interface, the recorder. It reads as a table of contents; the side
+// effects live in the physics step (Bullet), the controls, and the recorder.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "planner/planner.h"
+#include "sim/run_log.h"
+#include "sim/scenario.h"
+#include "world/intersection.h"
+
+namespace turnlab::sim {
+
+/// Names of the planners `MakePlanner` knows.
+std::vector<std::string> PlannerNames();
+
+/// The planner `name` configured from the scenario's options. Throws std::invalid_argument
+/// naming the planner for an unknown name.
+std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Scenario& scenario,
+                                              const world::Intersection& intersection);
+
+/// The intersection of a scenario, swept with its ego's footprint.
+world::Intersection MakeIntersection(const Scenario& scenario);
+
+/// Runs `scenario` (validated) with its planner to completion, collision, timeout or error.
+/// Never throws for a failure inside the run: the log then has status kError, the message,
+/// and everything recorded up to the failure.
+RunLog RunScenario(const Scenario& scenario);
+
+}  // namespace turnlab::sim

@@ -1,0 +1,61 @@
+#include "sim/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include "sim/outputs.h"
+
+namespace turnlab::sim {
+namespace {
+
+Scenario MediumFlow() {
+  Scenario s;
+  s.name = "medium";
+  s.seed = 3;
+  s.duration_s = 60.0;
+  s.traffic.flow_rate_vph = 900.0;
+  return s;
+}
+
+TEST(Simulation, GapAcceptanceCompletesTheTurnWithoutCollision) {
+  const RunLog log = RunScenario(MediumFlow());
+  EXPECT_EQ(log.status, RunStatus::kCompleted) << log.message;
+  EXPECT_GT(log.travel_time, 3.0);
+  EXPECT_TRUE(log.collisions.empty());
+  EXPECT_FALSE(log.plans.empty());
+  // 10 Hz planning, 100 Hz physics
+  EXPECT_NEAR(log.plans[1].t - log.plans[0].t, 0.1, 1e-9);
+  EXPECT_NEAR(log.ego[1].state.t - log.ego[0].state.t, 0.01, 1e-9);
+}
+
+TEST(Simulation, EmptyRoadTurnsWithoutStopping) {
+  Scenario s = MediumFlow();
+  s.traffic.flow_rate_vph = 0.0;
+  const RunLog log = RunScenario(s);
+  ASSERT_EQ(log.status, RunStatus::kCompleted) << log.message;
+  double min_speed = 1e9;
+  for (const auto& e : log.ego) min_speed = std::min(min_speed, e.state.speed);
+  EXPECT_GT(min_speed, 3.0);
+}
+
+TEST(Simulation, SameScenarioAndSeedGiveByteIdenticalTracks) {
+  const RunLog a = RunScenario(MediumFlow());
+  const RunLog b = RunScenario(MediumFlow());
+  EXPECT_EQ(TracksCsv(a), TracksCsv(b));
+  EXPECT_EQ(EgoCsv(a), EgoCsv(b));
+  EXPECT_EQ(DriversCsv(a), DriversCsv(b));
+  Scenario other = MediumFlow();
+  other.seed = 4;
+  EXPECT_NE(TracksCsv(a), TracksCsv(RunScenario(other)));
+}
+
+TEST(Simulation, TimeoutWhenTheDurationIsTooShort) {
+  Scenario s = MediumFlow();
+  s.duration_s = 2.0;
+  const RunLog log = RunScenario(s);
+  EXPECT_EQ(log.status, RunStatus::kTimeout);
+  EXPECT_LT(log.travel_time, 0.0);
+  EXPECT_NEAR(log.end_time, 2.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace turnlab::sim
