@@ -1,5 +1,7 @@
 #include "common/bezier.h"
 
+#include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 
@@ -30,11 +32,19 @@ void BernsteinBasis(int n, double tau, double* out) {
 
 Vec2 BezierCurve::Evaluate(double tau) const {
   assert(!control.empty());
-  std::vector<Vec2> p = control;
-  for (int m = degree(); m > 0; --m) {
-    for (int k = 0; k < m; ++k) p[k] = p[k] * (1.0 - tau) + p[k + 1] * tau;
+  const auto casteljau = [&](Vec2* p) {
+    for (int m = degree(); m > 0; --m) {
+      for (int k = 0; k < m; ++k) p[k] = p[k] * (1.0 - tau) + p[k + 1] * tau;
+    }
+    return p[0];
+  };
+  if (control.size() <= 16) {  // no allocation for the usual low degrees
+    std::array<Vec2, 16> buf;
+    std::copy(control.begin(), control.end(), buf.begin());
+    return casteljau(buf.data());
   }
-  return p[0];
+  std::vector<Vec2> p = control;
+  return casteljau(p.data());
 }
 
 BezierCurve BezierCurve::Derivative(int order) const {
@@ -49,6 +59,23 @@ BezierCurve BezierCurve::Derivative(int order) const {
   return c;
 }
 
+std::vector<Vec2> BezierCurve::PowerCoefficients() const {
+  const int n = degree();
+  std::vector<Vec2> c(n + 1);
+  for (int j = 0; j <= n; ++j) {
+    Vec2 acc;
+    for (int i = 0; i <= j; ++i) acc += control[i] * (((j - i) % 2 ? -1.0 : 1.0) * Binomial(j, i));
+    c[j] = acc * Binomial(n, j);
+  }
+  return c;
+}
+
+Vec2 EvaluatePower(const std::vector<Vec2>& c, double tau) {
+  Vec2 v;
+  for (auto it = c.rbegin(); it != c.rend(); ++it) v = v * tau + *it;
+  return v;
+}
+
 double BezierCurve::Curvature(double tau) const {
   const BezierCurve d1 = Derivative(1);
   const BezierCurve d2 = d1.Derivative(1);
@@ -58,11 +85,13 @@ double BezierCurve::Curvature(double tau) const {
 }
 
 Path BezierCurve::ToPath(int samples) const {
-  const BezierCurve d1 = Derivative(1);
-  const BezierCurve d2 = d1.Derivative(1);
-  return Path::FromCurve([this](double u) { return Evaluate(u); }, samples,
-                         [&d1, &d2](double u) {
-                           return std::pair{d1.Evaluate(u), d2.Evaluate(u)};
+  // power basis: exact to rounding on [0, 1] for the low degrees used here, and cheap
+  const std::vector<Vec2> c0 = PowerCoefficients();
+  const std::vector<Vec2> c1 = Derivative(1).PowerCoefficients();
+  const std::vector<Vec2> c2 = Derivative(2).PowerCoefficients();
+  return Path::FromCurve([&c0](double u) { return EvaluatePower(c0, u); }, samples,
+                         [&c1, &c2](double u) {
+                           return std::pair{EvaluatePower(c1, u), EvaluatePower(c2, u)};
                          });
 }
 

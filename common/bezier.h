@@ -22,12 +22,18 @@ struct BezierCurve {
   /// points n!/(n-order)! times the order-th forward differences. Beyond the degree it is the
   /// zero curve {(0, 0)}.
   BezierCurve Derivative(int order = 1) const;
+  /// Power-basis coefficients c_0..c_n with B(tau) = sum_j c_j tau^j,
+  /// c_j = C(n,j) sum_(i<=j) (-1)^(j-i) C(j,i) P_i (fast Horner evaluation on dense grids).
+  std::vector<Vec2> PowerCoefficients() const;
   /// Signed curvature Cross(B', B'') / |B'|^3 at tau [1/m]; 0 where B' vanishes.
   double Curvature(double tau) const;
   /// Samples the curve at `samples` + 1 equally spaced tau into a Path whose headings and
   /// curvatures come from the exact derivatives (Path::FromCurve). Precondition: samples >= 1.
   Path ToPath(int samples) const;
 };
+
+/// sum_j c[j] tau^j by Horner's rule (c from BezierCurve::PowerCoefficients).
+Vec2 EvaluatePower(const std::vector<Vec2>& c, double tau);
 
 /// Bernstein basis value C(n,k) (1 - tau)^(n-k) tau^k.
 double Bernstein(int n, int k, double tau);
