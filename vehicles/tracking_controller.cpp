@@ -43,7 +43,8 @@ Controls TrackingController::Compute(const Trajectory& ref, const VehicleState& 
 
   // lateral: linearised pure pursuit with curvature feed-forward (header comment)
   const double l = std::max(cp_.lookahead_min_m, v * cp_.lookahead_time_s);
-  const double kappa = path.CurvatureAt(proj.s) - cp_.heading_gain * 2.0 * errors_.heading / l -
+  const double kappa = path.CurvatureAt(proj.s + v * cp_.curvature_preview_s) -
+                       cp_.heading_gain * 2.0 * errors_.heading / l -
                        cp_.lateral_gain * 2.0 * errors_.lateral / (l * l);
   Controls u;
   u.steer = std::clamp(std::atan(vp_.wheelbase_m * kappa), -vp_.max_steer_rad, vp_.max_steer_rad);

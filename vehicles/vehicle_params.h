@@ -101,10 +101,11 @@ struct VehicleParams {
 /// tracking-error studies.
 struct ControllerParams {
   // lateral
-  double lookahead_min_m = 3.0;   // [m] shortest look-ahead distance
-  double lookahead_time_s = 0.5;  // [s] look-ahead grows with speed: l = max(min, v * time)
-  double lateral_gain = 1.0;      // [-] gain on the cross-track error (Stanley-type term)
-  double heading_gain = 1.0;      // [-] gain on the heading error
+  double lookahead_min_m = 3.0;      // [m] shortest look-ahead distance
+  double lookahead_time_s = 0.5;     // [s] look-ahead grows with speed: l = max(min, v * time)
+  double lateral_gain = 1.0;         // [-] gain on the cross-track term 2 e / l^2
+  double heading_gain = 1.0;         // [-] gain on the heading error
+  double curvature_preview_s = 0.0;  // [s] feed-forward read v * this ahead
   // longitudinal
   double speed_kp = 1.0;                // [1/s] on speed error
   double speed_ki = 0.1;                // [1/s^2] on the speed-error integral
@@ -128,6 +129,10 @@ struct ControllerParams {
       lateral_gain);
     v(FieldInfo{"heading_gain", "", "gain on the heading error", Range::NonNegative()},
       heading_gain);
+    v(FieldInfo{"curvature_preview_s", "s",
+                "curvature feed-forward taken this far ahead (speed * time) of the foot point",
+                Range::NonNegative()},
+      curvature_preview_s);
     v(FieldInfo{"speed_kp", "1/s", "proportional gain on speed error", Range::NonNegative()},
       speed_kp);
     v(FieldInfo{"speed_ki", "1/s^2", "integral gain on speed error", Range::NonNegative()},

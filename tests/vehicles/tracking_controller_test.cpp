@@ -104,6 +104,28 @@ TEST(TrackingController, CurvatureFeedForwardRemovesPurePursuitArcCutting) {
   EXPECT_LT(arc.rms, 0.02);
 }
 
+TEST(TrackingController, CurvaturePreviewReducesTheLagAtACurvatureStep) {
+  // a 10 m arc entered from a straight at 6 m/s: the steering (0.7 rad/s) needs 0.4 s to reach
+  // atan(2.8 / 10) = 0.27 rad, so feed-forward read 0.2 s ahead cuts the transient
+  const Path path = LeadInAndArc(20.0, 10.0, kPi);
+  const Trajectory ref = ConstantSpeed(path, 6.0);
+  VehicleState start;
+  start.speed = 6.0;
+  ControllerParams with_preview;
+  with_preview.curvature_preview_s = 0.2;
+  const auto plain =
+      RolloutKinematic(VehicleParams{}, ControllerParams{}, start, ref, ref.end_time() - 0.5);
+  const auto preview =
+      RolloutKinematic(VehicleParams{}, with_preview, start, ref, ref.end_time() - 0.5);
+  const double rms_plain = LateralError(plain, path, 0.0, path.length() - 1.0).rms;
+  const double rms_preview = LateralError(preview, path, 0.0, path.length() - 1.0).rms;
+  std::printf(
+      "10 m arc at 6 m/s (kinematic): lateral RMS %.4f m plain, %.4f m with 0.2 s "
+      "preview\n",
+      rms_plain, rms_preview);
+  EXPECT_LT(rms_preview, 0.5 * rms_plain);
+}
+
 TEST(TrackingController, KinematicRolloutTracksAKinematicallyGeneratedTrajectory) {
   // drive the bicycle open loop with a known steering and acceleration programme
   VehicleParams p;
