@@ -79,7 +79,7 @@ std::string CovarianceProblem(const Eigen::MatrixXd& cov, int n) {
 }
 
 std::string WeightProblem(double w) {
-  if (!(std::isfinite(w) && w > 0.0 && w <= 1.0)) return Num(w) + ", expected a number in (0, 1]";
+  if (!(std::isfinite(w) && w >= 0.0 && w <= 1.0)) return Num(w) + ", expected a number in [0, 1]";
   return "";
 }
 
@@ -552,6 +552,32 @@ double Density1D(const GaussianMixture& m, double x) {
   return f;
 }
 
+// Standard normal quantile by Acklam's rational approximation (relative error < 1.2e-9), the
+// starting point of GmmQuantile's Newton iteration; p in (0, 1).
+double ApproxNormalQuantile(double p) {
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                 -2.759285104469687e+02, 1.383577518672690e+02,
+                                 -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                 -1.556989798598866e+02, 6.680131188771972e+01,
+                                 -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                 -2.400758277161838e+00, -2.549732539343734e+00,
+                                 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                 2.445134137142996e+00, 3.754408661907416e+00};
+  constexpr double kLow = 0.02425;
+  auto tail = [&](double q) {
+    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  };
+  if (p < kLow) return tail(std::sqrt(-2.0 * std::log(p)));
+  if (p > 1.0 - kLow) return -tail(std::sqrt(-2.0 * std::log1p(-p)));
+  const double q = p - 0.5, r = q * q;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+}
+
 }  // namespace
 
 double GmmCdf(const GaussianMixture& model, double x) {
@@ -571,20 +597,25 @@ double GmmQuantile(const GaussianMixture& model, double p) {
     return upper ? target - TailProbability(model, x, true)
                  : TailProbability(model, x, false) - target;
   };
-  double mu_lo = kInf, mu_hi = -kInf, sd_max = 0.0, sd_min = kInf;
+  // the quantile lies between the components' own p-quantiles mu_k + sigma_k z_p
+  const double z = upper ? -ApproxNormalQuantile(target) : ApproxNormalQuantile(target);
+  double lo = kInf, hi = -kInf, x = 0.0, sd_max = 0.0, sd_min = kInf;
   for (int k = 0; k < model.components(); ++k) {
-    mu_lo = std::min(mu_lo, model.means[k](0));
-    mu_hi = std::max(mu_hi, model.means[k](0));
     const double sd = std::sqrt(model.covariances[k](0, 0));
+    const double q = model.means[k](0) + sd * z;
+    lo = std::min(lo, q);
+    hi = std::max(hi, q);
+    x += model.weights[k] * q;
     sd_max = std::max(sd_max, sd);
     sd_min = std::min(sd_min, sd);
   }
-  // bracket [lo, hi] with g(lo) <= 0 <= g(hi), widening by doubling steps
-  double lo = mu_lo - sd_max, hi = mu_hi + sd_max;
+  // widen to a sure bracket g(lo) <= 0 <= g(hi) (z_p is approximate)
+  lo -= 1e-6 * sd_max;
+  hi += 1e-6 * sd_max;
   for (double step = sd_max; g(lo) > 0.0; step *= 2.0) lo -= step;
   for (double step = sd_max; g(hi) < 0.0; step *= 2.0) hi += step;
+  x = std::clamp(x, lo, hi);
   // safeguarded Newton: bisect whenever the Newton step leaves the bracket
-  double x = std::clamp(GmmMean(model)(0), lo, hi);
   for (int it = 0; it < 300; ++it) {
     const double gx = g(x);
     if (gx == 0.0) return x;

@@ -21,8 +21,9 @@
 namespace turnlab::planner {
 
 /// A Gaussian mixture (eq. 6). Valid when it has K >= 1 components of one dimension D >= 1,
-/// weights in (0, 1] summing to 1 (within 1e-9), covariances symmetric positive definite, all
-/// numbers finite, and `dims` empty or of size D (see CheckGmm).
+/// weights in [0, 1] summing to 1 (within 1e-9; a conditional weight can underflow to 0),
+/// covariances symmetric positive definite, all numbers finite, and `dims` empty or of size D (see
+/// CheckGmm).
 struct GaussianMixture {
   std::vector<std::string> dims;             // name of each dimension (column), or empty
   std::vector<double> weights;               // w_k

@@ -15,6 +15,18 @@
 
 #include "common/random.h"
 
+// Counts heap allocations (glibc: the executable's malloc interposes the C library's; operator
+// new and Eigen's aligned_malloc both end here) while g_count_mallocs is set.
+extern "C" void* __libc_malloc(std::size_t size);
+namespace {
+bool g_count_mallocs = false;
+long g_mallocs = 0;
+}  // namespace
+extern "C" void* malloc(std::size_t size) {
+  if (g_count_mallocs) ++g_mallocs;
+  return __libc_malloc(size);
+}
+
 namespace turnlab::planner {
 namespace {
 
@@ -288,6 +300,29 @@ TEST(Gmm, ConditionerReusesItsOutputAndMatchesTheFreeFunction) {
   EXPECT_THROW(GmmConditioner(truth, {0}, {0}), std::invalid_argument);
   EXPECT_THROW(GmmConditioner(truth, {2}, {0}), std::invalid_argument);
   EXPECT_THROW(GmmConditioner(truth, {}, {0}), std::invalid_argument);
+}
+
+TEST(Gmm, ConditionDoesNotAllocateOnceTheOutputIsShaped) {
+  GaussianMixture truth = ThreeComponentTruth();
+  const GmmConditioner cond(truth, {1}, {0});
+  GaussianMixture out;
+  Eigen::VectorXd in = V({0.5});
+  cond.Condition(in, &out);  // shapes `out`
+  g_mallocs = 0;
+  g_count_mallocs = true;
+  for (int i = 0; i < 100; ++i) {
+    in(0) = 0.1 * i;
+    cond.Condition(in, &out);
+  }
+  g_count_mallocs = false;
+  EXPECT_EQ(g_mallocs, 0);
+  // the counter does count: a fresh output allocates
+  g_mallocs = 0;
+  g_count_mallocs = true;
+  const GaussianMixture fresh = cond.Condition(in);
+  g_count_mallocs = false;
+  EXPECT_GT(g_mallocs, 0);
+  EXPECT_EQ(fresh.means[2], out.means[2]);
 }
 
 TEST(Gmm, QuantileOfAGaussianMatchesKnownZValues) {

@@ -11,6 +11,18 @@
 #include "common/angles.h"
 #include "common/random.h"
 
+// Counts heap allocations (glibc: the executable's malloc interposes the C library's) while
+// g_count_mallocs is set.
+extern "C" void* __libc_malloc(std::size_t size);
+namespace {
+bool g_count_mallocs = false;
+long g_mallocs = 0;
+}  // namespace
+extern "C" void* malloc(std::size_t size) {
+  if (g_count_mallocs) ++g_mallocs;
+  return __libc_malloc(size);
+}
+
 namespace turnlab::planner {
 namespace {
 
@@ -173,6 +185,17 @@ TEST(Ttc, AgreesWithAnIndependentPolygonOverlapTest) {
   EXPECT_GT(finite, 100);
   EXPECT_GT(zero, 5);
   EXPECT_GT(never, 100);
+}
+
+TEST(Ttc, DoesNotAllocate) {
+  const OrientedBox a = Box(-20, 0, 0.0, 4, 2), b = Box(0, -15, kPi / 2, 4, 2);
+  double sum = 0.0;
+  g_mallocs = 0;
+  g_count_mallocs = true;
+  for (int i = 0; i < 1000; ++i) sum += TimeToCollision(a, {10, 0}, b, {0, 5.0 + 1e-3 * i});
+  g_count_mallocs = false;
+  EXPECT_EQ(g_mallocs, 0);
+  EXPECT_GT(sum, 0.0);
 }
 
 TEST(Ttc, RejectsInvalidBoxes) {
