@@ -64,7 +64,7 @@ struct GmmFitOptions {
     v(FieldInfo{"restarts", "", "EM runs from independent k-means++ starts", Range::AtLeast(1)},
       restarts);
     v(FieldInfo{"max_iterations", "", "EM iterations per run", Range::AtLeast(1)}, max_iterations);
-    v(FieldInfo{"tolerance", "", "stop when the mean log-likelihood per sample gains less",
+    v(FieldInfo{"tolerance", "nats", "stop when the mean log-likelihood per sample gains less",
                 Range::Positive()},
       tolerance);
     v(FieldInfo{"regularization", "", "added to covariance diagonals, fraction of the variance",
