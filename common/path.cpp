@@ -121,9 +121,8 @@ void Path::Append(const Path& other) {
   if (Distance(other.points_.front().position, points_.back().position) < 1e-9) first = 1;
   for (std::size_t i = first; i < other.points_.size(); ++i) {
     PathPoint q = other.points_[i];
-    q.s = s0 + (q.s - other_s0) + (first == 0 ? Distance(other.points_.front().position,
-                                                         points_.back().position)
-                                              : 0.0);
+    q.s = s0 + (q.s - other_s0) +
+          (first == 0 ? Distance(other.points_.front().position, points_.back().position) : 0.0);
     points_.push_back(q);
   }
 }

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "planner/piecewise_profile.h"
+#include "planner/path_speed_profile.h"
 
 namespace turnlab::planner {
 
@@ -12,21 +12,16 @@ std::string_view ToString(PlanDecision d) { return d == PlanDecision::kGo ? "go"
 
 GapAcceptancePlanner::GapAcceptancePlanner(const world::Intersection& intersection,
                                            const GapAcceptanceOptions& options)
-    : intersection_(intersection), options_(options) {
-  const double kappa = std::max(intersection.nominal_path().MaxAbsCurvature(), 1e-6);
-  turn_speed_ =
-      std::min(options.turn_speed_mps, std::sqrt(options.max_lateral_accel_mps2 / kappa));
-}
+    : intersection_(intersection), options_(options) {}
 
-double GapAcceptancePlanner::SmallestGap(const PlanningSnapshot& snapshot,
-                                         double t_at_hold) const {
+double GapAcceptancePlanner::SmallestGap(const PlanningSnapshot& snapshot, double t_at_hold) const {
   double gap = std::numeric_limits<double>::infinity();
   const auto& lanes = intersection_.oncoming_lanes();
   for (const auto& v : snapshot.vehicles) {
     const world::OncomingLane& lane = lanes[v.lane];
     if (v.s - v.box.length > lane.zone_out_s) continue;  // cleared its zone
     const double to_zone = lane.zone_in_s - v.s;
-    const double arrival = to_zone <= 0.0 ? 0.0
+    const double arrival = to_zone <= 0.0        ? 0.0
                            : v.state.speed > 0.1 ? to_zone / v.state.speed
                                                  : std::numeric_limits<double>::infinity();
     gap = std::min(gap, arrival - t_at_hold);
@@ -42,39 +37,42 @@ PlanResult GapAcceptancePlanner::Plan(const PlanningSnapshot& snapshot) {
   last_s_ = s;
   const double v = std::max(snapshot.ego.speed, 0.0);
   const double hold = intersection_.hold_s(options_.hold_margin_m);
+  const SpeedLimits limits{options_.approach_speed_mps, options_.max_lateral_accel_mps2,
+                           options_.accel_mps2, options_.decel_mps2};
+  SpeedLimits turn_limits = limits;
+  turn_limits.max_speed = std::min(options_.approach_speed_mps, options_.turn_speed_mps);
 
-  PlanResult result;
-  // time to reach the hold point on the stop profile (0 once there)
-  const PiecewiseProfile stop =
-      StopAt(s, v, hold, options_.approach_speed_mps, options_.accel_mps2, options_.decel_mps2);
+  // the GO motion, and when it reaches the hold point (the classic gap is measured from there)
+  Trajectory go = FastestAlongPath(path, s, v, turn_limits, snapshot.t, options_.horizon_s);
   double t_at_hold = 0.0;
-  if (s < hold - 0.3) {
-    t_at_hold = stop.duration();
-    for (double tau = 0.0; tau < stop.duration(); tau += 0.1) {
-      if (stop.At(tau).s >= hold - 0.3) {
-        t_at_hold = tau;
+  if (s < hold) {
+    t_at_hold = options_.horizon_s;
+    for (const auto& p : go.points) {
+      if (p.s >= hold) {
+        t_at_hold = p.t - snapshot.t;
         break;
       }
     }
   }
   const double gap = SmallestGap(snapshot, t_at_hold);
-  const bool accept = gap >= options_.critical_gap_s;
-  if (committed_ || accept) {
-    if (s >= hold - 0.5) committed_ = true;
+  const double needed = options_.critical_gap_s - (go_ ? options_.go_hysteresis_s : 0.0);
+  go_ = committed_ || gap >= needed;
+  if (go_ && s >= hold - 0.5) committed_ = true;
+
+  PlanResult result;
+  if (go_) {
     result.decision = PlanDecision::kGo;
-    const PiecewiseProfile go =
-        ReachSpeed(s, v, turn_speed_, options_.accel_mps2, options_.decel_mps2);
-    result.trajectory = SampleProfile(path, go, snapshot.t, options_.horizon_s);
+    result.trajectory = std::move(go);
     result.message = committed_ ? "committed" : "gap accepted";
   } else {
     result.decision = PlanDecision::kYield;
-    result.trajectory = SampleProfile(path, stop, snapshot.t, options_.horizon_s);
+    result.trajectory = FastestAlongPath(path, s, v, limits, snapshot.t, options_.horizon_s, hold);
     result.message = "gap rejected";
   }
   CandidateRecord record;
-  record.t_e = gap;  // the smallest gap, for the plan log
-  record.feasible = accept;
-  record.reason = accept ? "" : "gap below critical gap";
+  record.t_e = gap;  // the smallest gap [s], for the plan log
+  record.feasible = gap >= needed;
+  record.reason = record.feasible ? "" : "gap below the critical gap";
   result.candidates.push_back(record);
   return result;
 }

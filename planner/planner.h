@@ -17,15 +17,15 @@ namespace turnlab::planner {
 /// An oncoming vehicle as observed at the planning instant.
 struct OncomingObservation {
   int id = 0;
-  int lane = 0;          // oncoming lane index
-  double s = 0.0;        // [m] front-bumper station along its lane
-  VehicleState state;    // position = footprint centre
+  int lane = 0;        // oncoming lane index
+  double s = 0.0;      // [m] front-bumper station along its lane
+  VehicleState state;  // position = footprint centre
   VehicleBox box;
 };
 
 struct PlanningSnapshot {
-  double t = 0.0;       // [s] planning instant t_0
-  VehicleState ego;     // rear-axle reference point
+  double t = 0.0;                             // [s] planning instant t_0
+  VehicleState ego;                           // rear-axle reference point
   std::vector<OncomingObservation> vehicles;  // active oncoming vehicles
 };
 
@@ -48,11 +48,11 @@ struct CandidateRecord {
 
 struct PlanResult {
   PlanDecision decision = PlanDecision::kYield;
-  Trajectory trajectory;        // from t_0, absolute times
-  int cooperating_vehicle = 0;  // id of the vehicle predicted to yield (0: none)
+  Trajectory trajectory;               // from t_0, absolute times
+  int cooperating_vehicle = 0;         // id of the vehicle predicted to yield (0: none)
   std::vector<int> predicted_preempt;  // ids predicted to go first
   std::vector<CandidateRecord> candidates;
-  double solve_time_ms = 0.0;   // [ms] wall time of this cycle (filled by the caller)
+  double solve_time_ms = 0.0;  // [ms] wall time of this cycle (filled by the caller)
   std::string message;
 };
 

@@ -179,8 +179,8 @@ std::string SummaryJson(const RunLog& log) {
   Json planner;
   planner["name"] = log.planner;
   planner["cycles"] = timing.cycles;
-  planner["time_ms"] = {{"median", timing.median_ms}, {"p99", timing.p99_ms},
-                        {"max", timing.max_ms}};
+  planner["time_ms"] = {
+      {"median", timing.median_ms}, {"p99", timing.p99_ms}, {"max", timing.max_ms}};
   j["planner"] = planner;
   j["status"] = std::string(ToString(log.status));
   j["message"] = log.message;

@@ -22,13 +22,13 @@ std::string_view ToString(RunStatus s);
 
 /// The ego at one physics step (100 Hz).
 struct EgoSample {
-  VehicleState state;              // rear-axle reference point; state.t is the time
-  vehicles::Controls controls;     // command applied from this step on
-  vehicles::Pose3 chassis;         // body box centre, for rendering
+  VehicleState state;                     // rear-axle reference point; state.t is the time
+  vehicles::Controls controls;            // command applied from this step on
+  vehicles::Pose3 chassis;                // body box centre, for rendering
   std::array<vehicles::Pose3, 4> wheels;  // FL, FR, RL, RR
-  TrajectoryPoint reference;       // the current plan at state.t
-  vehicles::TrackingErrors errors;  // of the tracking controller at this step
-  double path_s = 0.0;             // [m] station on the nominal path
+  TrajectoryPoint reference;              // the current plan at state.t
+  vehicles::TrackingErrors errors;        // of the tracking controller at this step
+  double path_s = 0.0;                    // [m] station on the nominal path
 };
 
 /// An oncoming vehicle at one recording instant (10 Hz).
@@ -36,7 +36,7 @@ struct VehicleSample {
   double t = 0.0;
   int id = 0;
   int lane = 0;
-  double s = 0.0;  // [m] front-bumper station along its lane
+  double s = 0.0;      // [m] front-bumper station along its lane
   VehicleState state;  // footprint centre
   VehicleBox box;
   world::DriverMemory memory;
@@ -49,9 +49,9 @@ struct PlanRecord {
 };
 
 struct CollisionRecord {
-  double t = 0.0;        // [s]
-  int vehicle_id = 0;    // track id of the oncoming vehicle
-  Vec2 point;            // [m]
+  double t = 0.0;              // [s]
+  int vehicle_id = 0;          // track id of the oncoming vehicle
+  Vec2 point;                  // [m]
   double ego_speed = 0.0;      // [m/s]
   double vehicle_speed = 0.0;  // [m/s]
 };
@@ -72,14 +72,14 @@ struct RunLog {
   std::string planner;
   RunStatus status = RunStatus::kError;
   std::string message;
-  double end_time = 0.0;      // [s] simulated time at the end
-  double travel_time = -1.0;  // [s] when the ego crossed the exit line D, -1 if it did not
-  std::vector<EgoSample> ego;            // every physics step
-  std::vector<VehicleSample> vehicles;   // every recording instant, active vehicles
-  std::vector<double> record_times;      // [s] the recording instants
-  std::vector<PlanRecord> plans;         // every planning cycle
+  double end_time = 0.0;       // [s] simulated time at the end
+  double travel_time = -1.0;   // [s] when the ego crossed the exit line D, -1 if it did not
+  std::vector<EgoSample> ego;  // every physics step
+  std::vector<VehicleSample> vehicles;  // every recording instant, active vehicles
+  std::vector<double> record_times;     // [s] the recording instants
+  std::vector<PlanRecord> plans;        // every planning cycle
   std::vector<CollisionRecord> collisions;
-  std::vector<DriverOutcome> drivers;    // every vehicle that entered the road
+  std::vector<DriverOutcome> drivers;  // every vehicle that entered the road
 };
 
 }  // namespace turnlab::sim

@@ -29,8 +29,9 @@ std::vector<std::string> Scenario::Validate() const {
     errors.push_back("simulation.record_dt_s: expected a whole multiple of physics_dt_s");
   }
   if (ego.distance_to_stop_line_m > intersection.approach_length_m - ego.vehicle.length_m) {
-    errors.push_back("ego.distance_to_stop_line_m: expected at most the approach length less "
-                     "the car length");
+    errors.push_back(
+        "ego.distance_to_stop_line_m: expected at most the approach length less "
+        "the car length");
   }
   return errors;
 }

@@ -43,16 +43,15 @@ struct PlannerSpec {
 };
 
 struct SimulationSpec {
-  double physics_dt_s = 0.01;   // [s] fixed physics step (100 Hz)
-  double planning_dt_s = 0.1;   // [s] planning period (10 Hz)
-  double record_dt_s = 0.1;     // [s] tracks.csv period (10 Hz)
+  double physics_dt_s = 0.01;  // [s] fixed physics step (100 Hz)
+  double planning_dt_s = 0.1;  // [s] planning period (10 Hz)
+  double record_dt_s = 0.1;    // [s] tracks.csv period (10 Hz)
 
   template <class V>
   void VisitFields(V&& v) {
     v(FieldInfo{"physics_dt_s", "s", "fixed physics step", Range::Closed(0.001, 0.02)},
       physics_dt_s);
-    v(FieldInfo{"planning_dt_s", "s", "planning period", Range::Closed(0.02, 1.0)},
-      planning_dt_s);
+    v(FieldInfo{"planning_dt_s", "s", "planning period", Range::Closed(0.02, 1.0)}, planning_dt_s);
     v(FieldInfo{"record_dt_s", "s", "recording period of tracks.csv", Range::Closed(0.01, 1.0)},
       record_dt_s);
   }
@@ -72,8 +71,7 @@ struct Scenario {
   template <class V>
   void VisitFields(V&& v) {
     v(FieldInfo{"name", "", "scenario name, used in outputs"}, name);
-    v(FieldInfo{"seed", "", "seed of every random stream of the run",
-                Range::Closed(0, 2147483647)},
+    v(FieldInfo{"seed", "", "seed of every random stream of the run", Range::Closed(0, 2147483647)},
       seed);
     v(FieldInfo{"duration_s", "s", "simulated time before the run times out",
                 Range::Closed(1.0, 3600.0)},

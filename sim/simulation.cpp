@@ -53,7 +53,7 @@ constexpr double kBoxHeight = 1.5;  // [m] of the oncoming vehicles' collision b
 // The run's changing state; the scenario and intersection stay constant.
 class Run {
  public:
-  Run(const Scenario& scenario, RunLog& log)
+  Run(const Scenario& scenario, const PlannerFactory& factory, RunLog& log)
       : scenario_(scenario),
         log_(log),
         intersection_(MakeIntersection(scenario)),
@@ -61,7 +61,8 @@ class Run {
                  scenario.duration_s),
         world_(scenario.simulation.physics_dt_s, 2),
         controller_(scenario.ego.controller, scenario.ego.vehicle),
-        planner_(MakePlanner(scenario.planner.name, scenario, intersection_)) {
+        planner_(factory ? factory(intersection_)
+                         : MakePlanner(scenario.planner.name, scenario, intersection_)) {
     const VehicleState start =
         intersection_.EgoStart(scenario.ego.distance_to_stop_line_m, scenario.ego.speed_mps);
     ego_ = &world_.AddEgo(scenario.ego.vehicle, start);
@@ -70,8 +71,7 @@ class Run {
 
   void Execute() {
     const double dt = scenario_.simulation.physics_dt_s;
-    const int plan_every =
-        static_cast<int>(std::lround(scenario_.simulation.planning_dt_s / dt));
+    const int plan_every = static_cast<int>(std::lround(scenario_.simulation.planning_dt_s / dt));
     const int record_every = static_cast<int>(std::lround(scenario_.simulation.record_dt_s / dt));
     const int steps = static_cast<int>(std::lround(scenario_.duration_s / dt));
     Observe(ego_->state());
@@ -139,8 +139,7 @@ class Run {
 
   world::EgoNow EgoFootprint(const VehicleState& s) const {
     const auto& v = scenario_.ego.vehicle;
-    return {world::Intersection::Footprint(s.pose(), v.box(), v.rear_overhang_m),
-            s.velocity()};
+    return {world::Intersection::Footprint(s.pose(), v.box(), v.rear_overhang_m), s.velocity()};
   }
 
   void PlanCycle(double t, const VehicleState& ego) {
@@ -246,13 +245,13 @@ class Run {
 
 }  // namespace
 
-RunLog RunScenario(const Scenario& scenario) {
+RunLog RunScenario(const Scenario& scenario, const PlannerFactory& factory) {
   RunLog log;
   log.scenario = scenario;
   log.planner = scenario.planner.name;
   std::unique_ptr<Run> run;
   try {
-    run = std::make_unique<Run>(scenario, log);
+    run = std::make_unique<Run>(scenario, factory, log);
     run->Execute();
   } catch (const std::exception& e) {
     log.status = RunStatus::kError;

@@ -3,6 +3,7 @@
 // effects live in the physics step (Bullet), the controls, and the recorder.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -24,9 +25,12 @@ std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Sce
 /// The intersection of a scenario, swept with its ego's footprint.
 world::Intersection MakeIntersection(const Scenario& scenario);
 
-/// Runs `scenario` (validated) with its planner to completion, collision, timeout or error.
-/// Never throws for a failure inside the run: the log then has status kError, the message,
-/// and everything recorded up to the failure.
-RunLog RunScenario(const Scenario& scenario);
+/// Makes the planner of a run, given the run's intersection.
+using PlannerFactory = std::function<std::unique_ptr<planner::Planner>(const world::Intersection&)>;
+
+/// Runs `scenario` (validated) with its planner (scenario.planner.name, or the one `factory`
+/// makes) to completion, collision, timeout or error. Never throws for a failure inside the run:
+/// the log then has status kError, the message, and everything recorded up to the failure.
+RunLog RunScenario(const Scenario& scenario, const PlannerFactory& factory = nullptr);
 
 }  // namespace turnlab::sim

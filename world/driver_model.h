@@ -24,22 +24,22 @@ inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// Population parameters of the oncoming drivers. Per-driver traits are drawn from them.
 struct DriverParams {
-  double threshold_h_mps2 = -0.15;      // mean of H_i [m/s^2] (paper §4.2)
-  double threshold_h_sd_mps2 = 0.05;    // spread of H_i [m/s^2]
-  double delay_threshold_s = 3.39;      // mean of delta_i [s] (paper §4.2)
-  double delay_threshold_sd_s = 0.5;    // spread of delta_i [s]
-  double reaction_time_min_s = 0.5;     // tau_r ~ U[min, max] [s]
-  double reaction_time_max_s = 1.5;     // [s]
+  double threshold_h_mps2 = -0.15;       // mean of H_i [m/s^2] (paper §4.2)
+  double threshold_h_sd_mps2 = 0.05;     // spread of H_i [m/s^2]
+  double delay_threshold_s = 3.39;       // mean of delta_i [s] (paper §4.2)
+  double delay_threshold_sd_s = 0.5;     // spread of delta_i [s]
+  double reaction_time_min_s = 0.5;      // tau_r ~ U[min, max] [s]
+  double reaction_time_max_s = 1.5;      // [s]
   double perception_error_sigma = 0.15;  // sigma of the lognormal factor on perceived times [-]
-  double noncompliant_share = 0.0;      // share of drivers that never yield [-]
-  double interaction_margin_s = 2.0;    // t_margin of the interaction guard [s]
-  double safety_time_s = 1.0;           // t_safe added to the ego's clearing time [s]
-  double yield_max_decel_mps2 = 3.0;    // b_yield,max of the delay branch [m/s^2]
-  double commit_decel_mps2 = 3.0;       // b_comf: commitment when v^2 / (2 d_entry) exceeds it
-  double hysteresis_accel_mps2 = 0.05;  // hysteresis on ã_c against H_i [m/s^2]
-  double hysteresis_delay_s = 0.2;      // hysteresis on the delay against delta_i [s]
-  double release_time_s = 2.0;          // t_release: give up yielding after T_l = inf this long
-  double ego_max_speed_mps = 15.0;      // clamp of the ego's extrapolated speed [m/s]
+  double noncompliant_share = 0.0;       // share of drivers that never yield [-]
+  double interaction_margin_s = 2.0;     // t_margin of the interaction guard [s]
+  double safety_time_s = 1.0;            // t_safe added to the ego's clearing time [s]
+  double yield_max_decel_mps2 = 3.0;     // b_yield,max of the delay branch [m/s^2]
+  double commit_decel_mps2 = 3.0;        // b_comf: commitment when v^2 / (2 d_entry) exceeds it
+  double hysteresis_accel_mps2 = 0.05;   // hysteresis on ã_c against H_i [m/s^2]
+  double hysteresis_delay_s = 0.2;       // hysteresis on the delay against delta_i [s]
+  double release_time_s = 2.0;           // t_release: give up yielding after T_l = inf this long
+  double ego_max_speed_mps = 15.0;       // clamp of the ego's extrapolated speed [m/s]
 
   template <class V>
   void VisitFields(V&& v) {
@@ -51,8 +51,7 @@ struct DriverParams {
       threshold_h_sd_mps2);
     v(FieldInfo{"delay_threshold_s", "s", "mean yield-delay threshold", Range::NonNegative()},
       delay_threshold_s);
-    v(FieldInfo{"delay_threshold_sd_s", "s", "spread of the delay threshold",
-                Range::NonNegative()},
+    v(FieldInfo{"delay_threshold_sd_s", "s", "spread of the delay threshold", Range::NonNegative()},
       delay_threshold_sd_s);
     v(FieldInfo{"reaction_time_min_s", "s", "shortest reaction time", Range::NonNegative()},
       reaction_time_min_s);
@@ -72,8 +71,7 @@ struct DriverParams {
     v(FieldInfo{"yield_max_decel_mps2", "m/s^2", "largest deceleration the delay rule accepts",
                 Range::Positive()},
       yield_max_decel_mps2);
-    v(FieldInfo{"commit_decel_mps2", "m/s^2", "commitment deceleration b_comf",
-                Range::Positive()},
+    v(FieldInfo{"commit_decel_mps2", "m/s^2", "commitment deceleration b_comf", Range::Positive()},
       commit_decel_mps2);
     v(FieldInfo{"hysteresis_accel_mps2", "m/s^2", "hysteresis on a_c", Range::NonNegative()},
       hysteresis_accel_mps2);
@@ -90,9 +88,9 @@ struct DriverParams {
 
 /// One driver's own traits, drawn once from DriverParams.
 struct DriverTraits {
-  double threshold_h = -0.15;     // H_i [m/s^2]
-  double delay_threshold = 3.39;  // delta_i [s]
-  double reaction_time = 1.0;     // tau_r [s]
+  double threshold_h = -0.15;      // H_i [m/s^2]
+  double delay_threshold = 3.39;   // delta_i [s]
+  double reaction_time = 1.0;      // tau_r [s]
   double perception_factor = 1.0;  // multiplies every perceived time [-]
   bool noncompliant = false;       // never yields
 };

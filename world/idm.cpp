@@ -5,8 +5,7 @@
 
 namespace turnlab::world {
 
-double IdmAcceleration(double v, double v0, double gap, double leader_speed,
-                       const IdmParams& p) {
+double IdmAcceleration(double v, double v0, double gap, double leader_speed, const IdmParams& p) {
   // free-road term: a [1 - (v / v0)^delta]
   const double free = 1.0 - std::pow(std::max(v, 0.0) / v0, p.exponent);
   double interaction = 0.0;

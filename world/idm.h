@@ -24,8 +24,7 @@ struct IdmParams {
       time_headway_s);
     v(FieldInfo{"max_accel_mps2", "m/s^2", "IDM maximum acceleration a", Range::Positive()},
       max_accel_mps2);
-    v(FieldInfo{"comfort_decel_mps2", "m/s^2", "IDM comfortable deceleration b",
-                Range::Positive()},
+    v(FieldInfo{"comfort_decel_mps2", "m/s^2", "IDM comfortable deceleration b", Range::Positive()},
       comfort_decel_mps2);
     v(FieldInfo{"min_gap_m", "m", "IDM standstill gap s0", Range::NonNegative()}, min_gap_m);
     v(FieldInfo{"exponent", "", "IDM acceleration exponent delta", Range::Positive()}, exponent);
@@ -39,7 +38,6 @@ inline constexpr double kNoLeader = std::numeric_limits<double>::infinity();
 /// IDM acceleration [m/s^2] of a vehicle at speed v [m/s] with desired speed v0 [m/s], behind a
 /// leader at bumper-to-bumper gap [m] moving at leader_speed [m/s] (gap = kNoLeader for a free
 /// road). Clamped below at -max_decel_mps2. A non-positive gap gives the full deceleration.
-double IdmAcceleration(double v, double v0, double gap, double leader_speed,
-                       const IdmParams& p);
+double IdmAcceleration(double v, double v0, double gap, double leader_speed, const IdmParams& p);
 
 }  // namespace turnlab::world

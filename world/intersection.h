@@ -19,17 +19,17 @@
 namespace turnlab::world {
 
 struct IntersectionParams {
-  int approach_lanes = 3;           // per leg, incoming
-  int exit_lanes = 3;               // per leg, outgoing
-  double lane_width_m = 3.5;        // [m]
-  double median_width_m = 2.0;      // [m] painted or raised median between directions
-  double crosswalk_width_m = 4.0;   // [m] band just outside the box on every leg
-  double stop_line_gap_m = 1.0;     // [m] from the crosswalk to the stop line
+  int approach_lanes = 3;            // per leg, incoming
+  int exit_lanes = 3;                // per leg, outgoing
+  double lane_width_m = 3.5;         // [m]
+  double median_width_m = 2.0;       // [m] painted or raised median between directions
+  double crosswalk_width_m = 4.0;    // [m] band just outside the box on every leg
+  double stop_line_gap_m = 1.0;      // [m] from the crosswalk to the stop line
   double approach_length_m = 150.0;  // [m] simulated length of each leg before its stop line
-  int ego_lane = 0;                 // ego's approach lane on the south leg (0 = inner)
-  int exit_lane = 0;                // ego's exit lane on the west leg (0 = inner)
-  int oncoming_lanes = 3;           // oncoming through lanes the ego crosses (1..approach_lanes)
-  double exit_length_m = 40.0;      // [m] of the exit leg in the ego's path after the box
+  int ego_lane = 0;                  // ego's approach lane on the south leg (0 = inner)
+  int exit_lane = 0;                 // ego's exit lane on the west leg (0 = inner)
+  int oncoming_lanes = 3;            // oncoming through lanes the ego crosses (1..approach_lanes)
+  double exit_length_m = 40.0;       // [m] of the exit leg in the ego's path after the box
 
   template <class V>
   void VisitFields(V&& v) {
@@ -49,8 +49,7 @@ struct IntersectionParams {
     v(FieldInfo{"approach_length_m", "m", "simulated leg length before the stop line",
                 Range::Closed(30.0, 1000.0)},
       approach_length_m);
-    v(FieldInfo{"ego_lane", "", "ego approach lane (0 = next to the median)",
-                Range::Closed(0, 5)},
+    v(FieldInfo{"ego_lane", "", "ego approach lane (0 = next to the median)", Range::Closed(0, 5)},
       ego_lane);
     v(FieldInfo{"exit_lane", "", "ego exit lane (0 = next to the median)", Range::Closed(0, 5)},
       exit_lane);
@@ -67,19 +66,19 @@ struct IntersectionParams {
 
 /// One oncoming through lane and where the ego's nominal left turn crosses it.
 struct OncomingLane {
-  int index = 0;           // 0 = next to the median
-  double center_x = 0.0;   // [m] lane centreline x
-  Vec2 start;              // [m] station 0 of the lane
-  Vec2 direction{0, -1};   // unit direction of travel
-  double length = 0.0;     // [m] lane length from start through the intersection to its end
+  int index = 0;             // 0 = next to the median
+  double center_x = 0.0;     // [m] lane centreline x
+  Vec2 start;                // [m] station 0 of the lane
+  Vec2 direction{0, -1};     // unit direction of travel
+  double length = 0.0;       // [m] lane length from start through the intersection to its end
   double stop_line_s = 0.0;  // [m] station of the stop line
   // conflict zone: stations of the lane where the ego's footprint, swept along the nominal
   // path, overlaps the lane strip; and the conflict point, where the ego reference point's
   // nominal path crosses the lane centreline (the d of eqs. 3-4 is measured to it)
-  double zone_in_s = 0.0;      // [m] lane station where the zone begins
-  double zone_out_s = 0.0;     // [m] lane station where the zone ends
-  double conflict_s = 0.0;     // [m] lane station of the conflict point
-  Vec2 conflict_point;         // [m]
+  double zone_in_s = 0.0;   // [m] lane station where the zone begins
+  double zone_out_s = 0.0;  // [m] lane station where the zone ends
+  double conflict_s = 0.0;  // [m] lane station of the conflict point
+  Vec2 conflict_point;      // [m]
   // the same zone in ego stations along the nominal path (reference point)
   double ego_in_s = 0.0;     // [m] first station at which the ego footprint touches the lane
   double ego_out_s = 0.0;    // [m] station at which it has left the lane
@@ -95,15 +94,15 @@ class Intersection {
   /// Builds the geometry; `params` must be valid (Validate() empty) and `ego_box` /
   /// `rear_overhang_m` describe the ego footprint around its rear axle, used to sweep the
   /// conflict zones. Throws std::invalid_argument on invalid parameters.
-  Intersection(const IntersectionParams& params, const VehicleBox& ego_box,
-               double rear_overhang_m);
+  Intersection(const IntersectionParams& params, const VehicleBox& ego_box, double rear_overhang_m);
 
   const IntersectionParams& params() const { return params_; }
   /// Half size of the square box of the intersection [m].
   double box_half() const { return box_half_; }
   /// Distance from the centre to every leg's stop line [m].
-  double stop_line_distance() const { return box_half_ + params_.crosswalk_width_m +
-                                             params_.stop_line_gap_m; }
+  double stop_line_distance() const {
+    return box_half_ + params_.crosswalk_width_m + params_.stop_line_gap_m;
+  }
   /// Centre x of the ego's approach lane (south leg, northbound) [m].
   double ego_lane_x() const { return ego_lane_x_; }
   /// Centre y of the ego's exit lane (west leg, westbound) [m].

@@ -54,14 +54,13 @@ std::vector<std::string> TrafficParams::Validate(int crossed_lanes) const {
     const std::string prefix = "vehicles[" + std::to_string(i) + "].";
     for (const auto& e : ValidateFields(vehicles[i], prefix)) {
       // NaN and -1 mean "draw from the population"
-      const bool drawn_nan = e.find(" = nan:") != std::string::npos ||
-                             e.find(" = -nan:") != std::string::npos;
+      const bool drawn_nan =
+          e.find(" = nan:") != std::string::npos || e.find(" = -nan:") != std::string::npos;
       if (!drawn_nan) errors.push_back(e);
     }
     if (vehicles[i].lane >= crossed_lanes) {
       errors.push_back(prefix + "lane = " + std::to_string(vehicles[i].lane) +
-                       ": expected a crossed oncoming lane below " +
-                       std::to_string(crossed_lanes));
+                       ": expected a crossed oncoming lane below " + std::to_string(crossed_lanes));
     }
   }
   return errors;
@@ -113,8 +112,7 @@ Traffic::Traffic(const Intersection& intersection, const TrafficParams& params,
   if (params.flow_rate_vph > 0.0) {
     const bool prefill = params.vehicles.empty();
     for (int l = 0; l < n_lanes; ++l) {
-      const double share =
-          params.lane_shares.empty() ? 1.0 / n_lanes : params.lane_shares[l];
+      const double share = params.lane_shares.empty() ? 1.0 / n_lanes : params.lane_shares[l];
       const double q = params.flow_rate_vph * share;  // [veh/h]
       if (q <= 0.0) continue;
       const double mean_headway = 3600.0 / q;
@@ -123,13 +121,14 @@ Traffic::Traffic(const Intersection& intersection, const TrafficParams& params,
       double t_arrival = prefill ? -lane.length / v0_mean : 0.0;
       int k = 0;
       while (true) {
-        t_arrival += params.min_headway_s + headways.Exponential(mean_headway - params.min_headway_s);
+        t_arrival +=
+            params.min_headway_s + headways.Exponential(mean_headway - params.min_headway_s);
         if (t_arrival >= duration) break;
         RandomStream r = rng.Fork("flow/lane" + std::to_string(l) + "/" + std::to_string(k++));
         OncomingVehicle v;
         v.lane = l;
-        v.desired_speed = ClampedNormal(r, v0_mean, params.desired_speed_sd_mps, 0.7 * v0_mean,
-                                        1.3 * v0_mean);
+        v.desired_speed =
+            ClampedNormal(r, v0_mean, params.desired_speed_sd_mps, 0.7 * v0_mean, 1.3 * v0_mean);
         v.box = {ClampedNormal(r, params.length_mean_m, params.length_sd_m, 3.5, 6.0),
                  ClampedNormal(r, params.width_mean_m, params.width_sd_m, 1.5, 2.2)};
         v.traits = DrawDriverTraits(params.driver, r);
@@ -207,8 +206,8 @@ void Traffic::Decide(OncomingVehicle& v, double t, const EgoHistory& history) co
   }
 
   const double v_s = v.speed;
-  const double d = lane.conflict_s - v.s;           // to the conflict point (eqs. 3-4)
-  const double d_entry = lane.zone_in_s - v.s;      // to the conflict zone
+  const double d = lane.conflict_s - v.s;       // to the conflict point (eqs. 3-4)
+  const double d_entry = lane.zone_in_s - v.s;  // to the conflict zone
   if (d > 0.0) m.a_c = PhysicalCooperativeAccel(d, v_s, m.t_l);
   if (m.committed) return;  // decision frozen
 
@@ -235,8 +234,8 @@ void Traffic::Decide(OncomingVehicle& v, double t, const EgoHistory& history) co
       const double own_arrival = v_s > 0.1 ? d_entry / v_s : kInfinity;
       const double delay = std::max(0.0, t_after - own_arrival);
       const double a_need = PhysicalCooperativeAccel(d_entry, v_s, t_after);
-      const bool yield_by_delay = delay < v.traits.delay_threshold + delay_margin &&
-                                  -a_need <= p.yield_max_decel_mps2;
+      const bool yield_by_delay =
+          delay < v.traits.delay_threshold + delay_margin && -a_need <= p.yield_max_decel_mps2;
       const bool yield = !v.traits.noncompliant && (yield_by_ac || yield_by_delay);
       m.decision = yield ? Decision::kYield : Decision::kPreempt;
     }

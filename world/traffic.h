@@ -33,8 +33,7 @@ struct ExplicitVehicle {
 
   template <class V>
   void VisitFields(V&& v) {
-    v(FieldInfo{"lane", "", "oncoming lane (0 = next to the median)", Range::Closed(0, 5)},
-      lane);
+    v(FieldInfo{"lane", "", "oncoming lane (0 = next to the median)", Range::Closed(0, 5)}, lane);
     v(FieldInfo{"distance_to_stop_line_m", "m", "front bumper before the stop line",
                 Range::Closed(-50.0, 1000.0)},
       distance_to_stop_line_m);
@@ -52,21 +51,20 @@ struct ExplicitVehicle {
     v(FieldInfo{"reaction_time_s", "s", "own reaction time (omit to draw)",
                 Range::Closed(0.0, 3.0)},
       reaction_time_s);
-    v(FieldInfo{"noncompliant", "", "1 never yields, 0 compliant, -1 drawn",
-                Range::Closed(-1, 1)},
+    v(FieldInfo{"noncompliant", "", "1 never yields, 0 compliant, -1 drawn", Range::Closed(-1, 1)},
       noncompliant);
   }
 };
 
 struct TrafficParams {
-  double flow_rate_vph = 900.0;     // [veh/h] total oncoming flow over all crossed lanes
-  double min_headway_s = 1.2;       // [s] shift of the shifted-exponential headways
-  double desired_speed_sd_mps = 1.0;  // [m/s] spread of desired speeds around the IDM v0
-  double length_mean_m = 4.7;       // [m]
-  double length_sd_m = 0.3;         // [m]
-  double width_mean_m = 1.85;       // [m]
-  double width_sd_m = 0.08;         // [m]
-  std::vector<double> lane_shares;  // per crossed lane, summing to 1 (empty: equal)
+  double flow_rate_vph = 900.0;           // [veh/h] total oncoming flow over all crossed lanes
+  double min_headway_s = 1.2;             // [s] shift of the shifted-exponential headways
+  double desired_speed_sd_mps = 1.0;      // [m/s] spread of desired speeds around the IDM v0
+  double length_mean_m = 4.7;             // [m]
+  double length_sd_m = 0.3;               // [m]
+  double width_mean_m = 1.85;             // [m]
+  double width_sd_m = 0.08;               // [m]
+  std::vector<double> lane_shares;        // per crossed lane, summing to 1 (empty: equal)
   std::vector<ExplicitVehicle> vehicles;  // listed vehicles; with them, flows start at t = 0
   IdmParams idm;
   DriverParams driver;
@@ -78,17 +76,14 @@ struct TrafficParams {
       flow_rate_vph);
     v(FieldInfo{"min_headway_s", "s", "shift of the exponential headways", Range::Positive()},
       min_headway_s);
-    v(FieldInfo{"desired_speed_sd_mps", "m/s", "spread of desired speeds",
-                Range::NonNegative()},
+    v(FieldInfo{"desired_speed_sd_mps", "m/s", "spread of desired speeds", Range::NonNegative()},
       desired_speed_sd_mps);
     v(FieldInfo{"length_mean_m", "m", "mean vehicle length", Range::Closed(2.0, 20.0)},
       length_mean_m);
     v(FieldInfo{"length_sd_m", "m", "spread of vehicle lengths", Range::NonNegative()},
       length_sd_m);
-    v(FieldInfo{"width_mean_m", "m", "mean vehicle width", Range::Closed(1.0, 3.0)},
-      width_mean_m);
-    v(FieldInfo{"width_sd_m", "m", "spread of vehicle widths", Range::NonNegative()},
-      width_sd_m);
+    v(FieldInfo{"width_mean_m", "m", "mean vehicle width", Range::Closed(1.0, 3.0)}, width_mean_m);
+    v(FieldInfo{"width_sd_m", "m", "spread of vehicle widths", Range::NonNegative()}, width_sd_m);
     v.Section("idm", "car-following model of the oncoming vehicles", idm);
     v.Section("driver", "yield/preempt driver model", driver);
   }

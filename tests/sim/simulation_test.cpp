@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "planner/gap_acceptance.h"
 #include "sim/outputs.h"
 
 namespace turnlab::sim {
@@ -55,6 +60,52 @@ TEST(Simulation, TimeoutWhenTheDurationIsTooShort) {
   EXPECT_EQ(log.status, RunStatus::kTimeout);
   EXPECT_LT(log.travel_time, 0.0);
   EXPECT_NEAR(log.end_time, 2.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace turnlab::sim
+
+namespace turnlab::sim {
+namespace {
+
+// A planner that fails at t = 2 s, to check that a run failing midway keeps what it recorded.
+class FailingPlanner final : public planner::Planner {
+ public:
+  explicit FailingPlanner(const world::Intersection& x) : inner_(x, {}) {}
+  std::string_view name() const override { return "failing"; }
+  planner::PlanResult Plan(const planner::PlanningSnapshot& s) override {
+    if (s.t >= 2.0 - 1e-9) throw std::runtime_error("planner failed on purpose");
+    return inner_.Plan(s);
+  }
+
+ private:
+  planner::GapAcceptancePlanner inner_;
+};
+
+TEST(Simulation, RunFailingMidwayKeepsWhatItRecorded) {
+  Scenario s;
+  s.name = "failing";
+  const RunLog log = RunScenario(
+      s, [](const world::Intersection& x) { return std::make_unique<FailingPlanner>(x); });
+  EXPECT_EQ(log.status, RunStatus::kError);
+  EXPECT_NE(log.message.find("on purpose"), std::string::npos);
+  ASSERT_FALSE(log.ego.empty());
+  EXPECT_NEAR(log.ego.back().state.t, 1.99, 1e-6);
+  EXPECT_EQ(log.plans.size(), 20u);
+  EXPECT_FALSE(log.drivers.empty());
+
+  const auto dir = std::filesystem::temp_directory_path() / "turnlab_failing_run";
+  std::filesystem::remove_all(dir);
+  const auto files = WriteRunOutputs(log, dir);
+  EXPECT_EQ(files.size(), 5u);
+  std::ifstream summary(dir / "summary.json");
+  const std::string text((std::istreambuf_iterator<char>(summary)), {});
+  EXPECT_NE(text.find("\"status\": \"error\""), std::string::npos);
+  std::ifstream tracks(dir / "tracks.csv");
+  int lines = 0;
+  for (std::string line; std::getline(tracks, line);) ++lines;
+  EXPECT_GT(lines, 20);  // header + 20 recording instants of the ego at least
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -13,8 +13,7 @@ TEST(Idm, FreeRoadAtDesiredSpeedHasZeroAccel) {
 
 TEST(Idm, StandstillOnFreeRoadGivesMaxAccel) {
   const IdmParams p;
-  EXPECT_DOUBLE_EQ(IdmAcceleration(0.0, p.desired_speed_mps, kNoLeader, 0.0, p),
-                   p.max_accel_mps2);
+  EXPECT_DOUBLE_EQ(IdmAcceleration(0.0, p.desired_speed_mps, kNoLeader, 0.0, p), p.max_accel_mps2);
 }
 
 TEST(Idm, HalfDesiredSpeedKnownValue) {

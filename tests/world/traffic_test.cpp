@@ -97,7 +97,8 @@ TEST(DriverModel, YieldsExactlyWhenPhysicalCooperativeAccelExceedsThreshold) {
 }
 
 TEST(DriverModel, DelayBranchYieldsBelowDelayThreshold) {
-  // H = +5 switches the a_c branch off (a_c > 5 would mean racing ahead). The yield delay is t_clear_ego + t_safe - d_entry / v_s.
+  // H = +5 switches the a_c branch off (a_c > 5 would mean racing ahead). The yield delay is
+  // t_clear_ego + t_safe - d_entry / v_s.
   const Intersection x = MakeIntersection();
   const OncomingLane& lane = x.oncoming_lanes()[0];
   const double v_s = 12.0, d = 60.0, t_l = 7.0, ego_speed = 5.0;
@@ -192,8 +193,8 @@ TEST(DriverModel, YieldingVehicleSlowsJustEnoughAndLetsTheEgoPass) {
 TEST(TimeToTravel, KnownValues) {
   EXPECT_DOUBLE_EQ(TimeToTravel(10.0, 5.0, 0.0, 15.0), 2.0);
   EXPECT_TRUE(std::isinf(TimeToTravel(10.0, 0.0, 0.0, 15.0)));
-  EXPECT_TRUE(std::isinf(TimeToTravel(10.0, 4.0, -1.0, 15.0)));  // stops after 8 m
-  EXPECT_NEAR(TimeToTravel(8.0, 0.0, 1.0, 15.0), 4.0, 1e-12);     // s = t^2 / 2
+  EXPECT_TRUE(std::isinf(TimeToTravel(10.0, 4.0, -1.0, 15.0)));    // stops after 8 m
+  EXPECT_NEAR(TimeToTravel(8.0, 0.0, 1.0, 15.0), 4.0, 1e-12);      // s = t^2 / 2
   EXPECT_NEAR(TimeToTravel(100.0, 10.0, 5.0, 10.0), 10.0, 1e-12);  // capped at v_max
 }
 

@@ -1,0 +1,4 @@
+# End-to-end tests of the turnlab command line: they run the built binary.
+turnlab_add_test(app_cli_test SOURCES cli_test.cpp LIBS turnlab_common nlohmann_json::nlohmann_json)
+add_dependencies(app_cli_test turnlab)
+target_compile_definitions(app_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")
