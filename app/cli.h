@@ -1,0 +1,29 @@
+// Shared pieces of the turnlab command line. Each group of subcommands lives in its own file
+// and registers itself on the CLI11 app; the one it parses sets `action`, which main() runs,
+// mapping exceptions to exit codes: 2 for bad input (scenario files, CSVs, flags), 1 for a
+// failure inside a run.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace turnlab::app {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRunError = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// Thrown for input a user must fix; main() prints the message and exits 2.
+class BadInput : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+using Action = std::function<int()>;
+
+/// run, validate, demo, scenario-reference (app/run_commands.cpp).
+void AddRunCommands(CLI::App& app, Action& action);
+
+}  // namespace turnlab::app

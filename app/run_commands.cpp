@@ -1,0 +1,120 @@
+// turnlab run / validate / demo / scenario-reference.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "app/cli.h"
+#include "sim/embedded_scenarios.h"
+#include "sim/outputs.h"
+#include "sim/scenario_loader.h"
+#include "sim/simulation.h"
+
+namespace turnlab::app {
+namespace {
+
+struct RunFlags {
+  std::string scenario;
+  std::optional<std::string> planner;
+  std::optional<int> seed;
+  std::optional<double> duration;
+  std::string out;
+};
+
+// Applies command-line overrides to a loaded scenario; bad values are bad input.
+void ApplyOverrides(sim::Scenario& s, const RunFlags& f) {
+  if (f.planner) s.planner.name = *f.planner;
+  if (f.seed) s.seed = *f.seed;
+  if (f.duration) s.duration_s = *f.duration;
+  const auto names = sim::PlannerNames();
+  if (std::find(names.begin(), names.end(), s.planner.name) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += " " + n;
+    throw BadInput("--planner " + s.planner.name + ": expected one of" + known);
+  }
+  if (const auto errors = s.Validate(); !errors.empty()) {
+    throw BadInput("after command-line overrides: " + errors.front());
+  }
+}
+
+int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out) {
+  const sim::RunLog log = sim::RunScenario(scenario);
+  const auto files = sim::WriteRunOutputs(log, out);
+  const sim::TimingStats timing = sim::PlannerTiming(log);
+  std::printf("%s: %s (%s) with planner %s, seed %d, %.1f s simulated\n", scenario.name.c_str(),
+              std::string(sim::ToString(log.status)).c_str(), log.message.c_str(),
+              log.planner.c_str(), scenario.seed, log.end_time);
+  if (log.travel_time >= 0.0) std::printf("  travel time %.2f s\n", log.travel_time);
+  std::printf("  planner: %d cycles, median %.3f ms, p99 %.3f ms, max %.3f ms\n", timing.cycles,
+              timing.median_ms, timing.p99_ms, timing.max_ms);
+  std::printf("  outputs in %s:", out.string().c_str());
+  for (const auto& f : files) std::printf(" %s", f.filename().string().c_str());
+  std::printf("\n");
+  return log.status == sim::RunStatus::kError ? kExitRunError : kExitOk;
+}
+
+}  // namespace
+
+void AddRunCommands(CLI::App& app, Action& action) {
+  auto flags = std::make_shared<RunFlags>();
+  CLI::App* run = app.add_subcommand("run", "Simulate a scenario and write its outputs");
+  run->add_option("scenario", flags->scenario, "Scenario file (YAML)")->required();
+  run->add_option("--planner", flags->planner, "Planner, overriding the scenario's");
+  run->add_option("--seed", flags->seed, "Seed, overriding the scenario's")
+      ->check(CLI::Range(0, 2147483647));
+  run->add_option("--duration", flags->duration, "Simulated seconds before a timeout")
+      ->check(CLI::Range(1.0, 3600.0));
+  run->add_option("--out", flags->out, "Output folder (default out/<scenario name>)");
+  run->callback([&action, flags] {
+    action = [flags] {
+      sim::Scenario scenario = sim::LoadScenarioFile(flags->scenario);
+      ApplyOverrides(scenario, *flags);
+      const std::filesystem::path out = flags->out.empty()
+                                            ? std::filesystem::path("out") / scenario.name
+                                            : std::filesystem::path(flags->out);
+      return RunAndWrite(scenario, out);
+    };
+  });
+
+  auto validate_path = std::make_shared<std::string>();
+  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file and exit");
+  validate->add_option("scenario", *validate_path, "Scenario file (YAML)")->required();
+  validate->callback([&action, validate_path] {
+    action = [validate_path] {
+      const sim::Scenario s = sim::LoadScenarioFile(*validate_path);
+      std::printf(
+          "%s: valid scenario \"%s\" (seed %d, %.0f s, planner %s, %g veh/h, %zu listed "
+          "vehicles)\n",
+          validate_path->c_str(), s.name.c_str(), s.seed, s.duration_s, s.planner.name.c_str(),
+          s.traffic.flow_rate_vph, s.traffic.vehicles.size());
+      return kExitOk;
+    };
+  });
+
+  auto demo_out = std::make_shared<std::string>("out/demo");
+  CLI::App* demo =
+      app.add_subcommand("demo", "Run the embedded default scenario (medium-flow left turn)");
+  demo->add_option("--out", *demo_out, "Output folder")->capture_default_str();
+  demo->callback([&action, demo_out] {
+    action = [demo_out] {
+      const sim::Scenario scenario = sim::LoadEmbeddedScenario("default");
+      const int code = RunAndWrite(scenario, *demo_out);
+      std::printf("demo outputs: %s/summary.json, tracks.csv, ego.csv, drivers.csv, plans.jsonl\n",
+                  demo_out->c_str());
+      return code;
+    };
+  });
+
+  CLI::App* reference = app.add_subcommand(
+      "scenario-reference", "Print the reference of every scenario field (Markdown)");
+  reference->callback([&action] {
+    action = [] {
+      std::fputs(sim::ScenarioReference().c_str(), stdout);
+      return kExitOk;
+    };
+  });
+}
+
+}  // namespace turnlab::app
