@@ -103,7 +103,13 @@ FrameScene MakeExampleFrame(double t, const ExampleIntersection& g) {
   ego.role = VehicleRole::kEgo;
   ego.label = "ego";
   f.vehicles.push_back(ego);
-  f.planned_path.assign(path.begin() + 9, path.end());
+  // the planned path from the ego onwards
+  f.planned_path.push_back(ego.pose.position);
+  double s_acc = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    s_acc += Distance(path[i - 1], path[i]);
+    if (s_acc > s_ego) f.planned_path.push_back(path[i]);
+  }
 
   // oncoming southbound lanes (x < 0): lane k centre at x = -(m + (k + 0.5) w)
   struct Oncoming {
