@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace turnlab {
 
@@ -77,21 +78,31 @@ double IntegralOfSquare(const Polynomial& p, double T) {
 
 namespace {
 
-// Root of p in [a, b] given a sign change p(a) * p(b) < 0, by bisection to adjacent doubles.
-double Bisect(const Polynomial& p, double a, double b, double fa) {
+// Root of p in [a, b] given a sign change p(a) * p(b) < 0: safeguarded Newton (a Newton step
+// that leaves the bracket is replaced by bisection), to a bracket of a few ulps.
+double Bisect(const Polynomial& p, const Polynomial& dp, double a, double b, double fa) {
+  double x = 0.5 * (a + b);
   for (int it = 0; it < 200; ++it) {
-    const double m = 0.5 * (a + b);
-    if (m <= a || m >= b) break;
-    const double fm = p(m);
-    if (fm == 0.0) return m;
-    if ((fm < 0.0) == (fa < 0.0)) {
-      a = m;
-      fa = fm;
+    const double fx = p(x);
+    if (fx == 0.0) return x;
+    if ((fx < 0.0) == (fa < 0.0)) {
+      a = x;
+      fa = fx;
     } else {
-      b = m;
+      b = x;
+    }
+    if (b - a <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(x))) break;
+    const double d = dp(x);
+    const double xn = d != 0.0 ? x - fx / d : a - 1.0;
+    if (xn > a && xn < b) {
+      const double step = std::abs(xn - x);
+      x = xn;
+      if (step <= std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(x))) break;
+    } else {
+      x = 0.5 * (a + b);
     }
   }
-  return 0.5 * (a + b);
+  return x;
 }
 
 }  // namespace
@@ -108,8 +119,9 @@ std::vector<double> RealRootsInInterval(const Polynomial& p_in, double lo, doubl
     return roots;
   }
   // split [lo, hi] at the critical points; p is monotone on each piece
+  const Polynomial dp = p.Derivative();
   std::vector<double> knots{lo};
-  for (double r : RealRootsInInterval(p.Derivative(), lo, hi, touch_tol)) {
+  for (double r : RealRootsInInterval(dp, lo, hi, touch_tol)) {
     if (r > knots.back()) knots.push_back(r);
   }
   if (hi > knots.back() || knots.size() == 1) knots.push_back(hi);
@@ -121,7 +133,7 @@ std::vector<double> RealRootsInInterval(const Polynomial& p_in, double lo, doubl
     if (fb == 0.0) {
       roots.push_back(b);
     } else if (fa != 0.0 && (fa < 0.0) != (fb < 0.0)) {
-      roots.push_back(Bisect(p, a, b, fa));
+      roots.push_back(Bisect(p, dp, a, b, fa));
     } else if (i + 1 < knots.size() && std::abs(fb) <= touch_tol) {
       roots.push_back(b);  // touching double root at a critical point
     }
