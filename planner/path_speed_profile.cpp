@@ -6,7 +6,7 @@
 
 namespace turnlab::planner {
 
-Trajectory FastestAlongPath(const Path& path, double s0, double v0, const SpeedLimits& limits,
+Trajectory FastestAlongPath(const Path& path, double s0, double v0, const PathSpeedLimits& limits,
                             double t0, double horizon, std::optional<double> stop_s, double dt) {
   constexpr double kDs = 0.25;  // [m] station step of the passes
   const double s_end = std::min(path.length(), s0 + limits.max_speed * horizon + 1.0);

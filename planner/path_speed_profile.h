@@ -10,7 +10,7 @@
 
 namespace turnlab::planner {
 
-struct SpeedLimits {
+struct PathSpeedLimits {
   double max_speed = 10.0;         // [m/s]
   double max_lateral_accel = 2.5;  // [m/s^2] speed is capped at sqrt(a_lat / |kappa|)
   double accel = 1.5;              // [m/s^2] comfortable acceleration
@@ -20,7 +20,7 @@ struct SpeedLimits {
 /// A trajectory from station s0 at speed v0 (absolute time t0) along `path` for `horizon` [s],
 /// as fast as the limits allow, standing still from `stop_s` on when given. When v0 exceeds what
 /// a comfortable stop allows, it brakes at the deceleration the distance needs.
-Trajectory FastestAlongPath(const Path& path, double s0, double v0, const SpeedLimits& limits,
+Trajectory FastestAlongPath(const Path& path, double s0, double v0, const PathSpeedLimits& limits,
                             double t0, double horizon, std::optional<double> stop_s = {},
                             double dt = 0.1);
 
