@@ -39,12 +39,16 @@ std::string JoinDiagnostics(const std::vector<ScenarioDiagnostic>& d) {
   return s;
 }
 
+std::vector<ScenarioDiagnostic> NonEmpty(std::vector<ScenarioDiagnostic> d) {
+  if (d.empty()) d.push_back({"<unknown>", 0, "", "", "invalid scenario"});
+  return d;
+}
+
 }  // namespace
 
 ScenarioError::ScenarioError(std::vector<ScenarioDiagnostic> diagnostics)
-    : std::runtime_error(JoinDiagnostics(diagnostics)), diagnostics_(std::move(diagnostics)) {
-  if (diagnostics_.empty()) diagnostics_.push_back({"<unknown>", 0, "", "", "invalid scenario"});
-}
+    : std::runtime_error(JoinDiagnostics(NonEmpty(diagnostics))),
+      diagnostics_(NonEmpty(std::move(diagnostics))) {}
 
 namespace {
 
@@ -224,7 +228,9 @@ class YamlReader {
     int line = 0;
     const YAML::Node* n = Take(f.name, line);
     if (n == nullptr) return;
-    ReadNumber(*n, line, Path(f.name), f.range, x);
+    // a default of NaN means "drawn from the population": say how to get that
+    ReadNumber(*n, line, Path(f.name), f.range, x,
+               std::isnan(x) ? "; leave the key out to draw it from the population" : "");
   }
 
   void operator()(const FieldInfo& f, int& x) {
@@ -328,7 +334,7 @@ class YamlReader {
 
   /// Reads a finite number within `range` into x (x unchanged on failure).
   void ReadNumber(const YAML::Node& n, int line, const std::string& path, const Range& range,
-                  double& x) {
+                  double& x, std::string_view nan_hint = "") {
     const std::string expected = DescribeRange(range, false);
     std::string text;
     if (!ScalarText(n, line, path, expected, text)) return;
@@ -338,7 +344,9 @@ class YamlReader {
         ctx_.Fail(line, path, text, "expected " + expected);
         return;
       case NumberParse::kNonFinite:
-        ctx_.Fail(line, path, text, "expected " + expected + " (NaN and infinity are not allowed)");
+        ctx_.Fail(
+            line, path, text,
+            "expected " + expected + " (NaN and infinity are not allowed)" + std::string(nan_hint));
         return;
       case NumberParse::kOk:
         break;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/embedded_scenarios.h"
+#include "sim/simulation.h"
 #include "world/driver_model.h"
 #include "world/traffic.h"
 
@@ -144,6 +145,33 @@ TEST(ShippedScenarios, DensePlatoonHasOneSubcriticalGapInTheInnerLane) {
   EXPECT_EQ(inner_gaps, 1);
   std::sort(all.begin(), all.end());
   for (std::size_t i = 1; i < all.size(); ++i) EXPECT_LT(all[i] - all[i - 1], 4.5);
+}
+
+// The other half of that intent: the gap-acceptance planner (critical gap 4.5 s) refuses the
+// 3.4 s gap, waits short of the inner lane until the last vehicle of the platoon has cleared
+// it, and then turns without collision.
+TEST(ShippedScenarios, DensePlatoonGapPlannerWaitsForTheWholePlatoon) {
+  const Scenario s = LoadEmbeddedScenario("dense_platoon");
+  const RunLog log = RunScenario(s);
+  ASSERT_EQ(log.status, RunStatus::kCompleted) << log.message;
+  EXPECT_TRUE(log.collisions.empty());
+  const world::Intersection x = MakeIntersection(s);
+  const world::OncomingLane& inner = x.oncoming_lanes()[0];
+  // the last listed vehicle of the inner lane: its rear leaves the zone at this time
+  double last_clear = 0.0;
+  for (const auto& v : s.traffic.vehicles) {
+    if (v.lane != 0) continue;
+    const double to_clear = v.distance_to_stop_line_m + (inner.zone_out_s - inner.stop_line_s) +
+                            v.length_m;  // [m] front bumper travel until the rear has left
+    last_clear = std::max(last_clear, to_clear / v.speed_mps);
+  }
+  EXPECT_GT(last_clear, 11.0);
+  for (const auto& e : log.ego) {
+    if (e.state.t < last_clear) {
+      ASSERT_LT(e.path_s, inner.ego_in_s) << "ego entered the inner lane at t = " << e.state.t;
+    }
+  }
+  EXPECT_GT(log.travel_time, last_clear);
 }
 
 TEST(EmbeddedScenarios, AreByteCopiesOfTheAssetFiles) {
@@ -456,6 +484,13 @@ TEST(ScenarioLoaderErrors, Infinity) {
               "NaN and infinity are not allowed");
   ExpectError("ego:\n  vehicle:\n    mass_kg: 1e999\n", 3, "ego.vehicle.mass_kg",
               "NaN and infinity are not allowed");
+}
+
+TEST(ScenarioLoaderErrors, NaNForADrawnTraitSaysHowToDrawIt) {
+  ExpectError("traffic:\n  vehicles:\n    - {lane: 0, threshold_h_mps2: .nan}\n", 3,
+              "traffic.vehicles[0].threshold_h_mps2",
+              "(NaN and infinity are not allowed); leave the key out to draw it from the "
+              "population");
 }
 
 TEST(ScenarioLoaderErrors, MissingFileNamesThePath) {
