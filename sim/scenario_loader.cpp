@@ -73,8 +73,10 @@ int EditDistance(std::string_view a, std::string_view b) {
   return d[n][m];
 }
 
-/// The candidate closest to `word` if it is within edit distance 2 (ties: the first).
-std::string ClosestWithin2(std::string_view word, const std::vector<std::string>& candidates) {
+/// The candidate closest to `word` if it is within edit distance 2 (ties: the first), else the
+/// first candidate that is `word` plus a suffix such as a unit ("flow_rate" -> "flow_rate_vph"),
+/// else "".
+std::string Suggest(std::string_view word, const std::vector<std::string>& candidates) {
   std::string best;
   int best_d = 3;
   for (const auto& c : candidates) {
@@ -84,7 +86,14 @@ std::string ClosestWithin2(std::string_view word, const std::vector<std::string>
       best = c;
     }
   }
-  return best;
+  if (!best.empty() || word.empty()) return best;
+  for (const auto& c : candidates) {
+    if (c.size() > word.size() + 1 && c.compare(0, word.size(), word) == 0 &&
+        c[word.size()] == '_') {
+      return c;
+    }
+  }
+  return "";
 }
 
 std::string Join(const std::vector<std::string>& items, std::string_view sep) {
@@ -290,7 +299,7 @@ class YamlReader {
     const std::string text = n->Scalar();
     if (!choices.empty() && std::find(choices.begin(), choices.end(), text) == choices.end()) {
       std::string message = "expected " + expected;
-      if (const std::string near = ClosestWithin2(text, choices); !near.empty()) {
+      if (const std::string near = Suggest(text, choices); !near.empty()) {
         message += " (did you mean " + near + "?)";
       }
       ctx_.Fail(line, path, text, message);
@@ -362,11 +371,11 @@ class YamlReader {
   void Finish() {
     for (const auto& e : entries_) {
       if (e.used) continue;
-      std::string message = "unknown key";
-      if (const std::string near = ClosestWithin2(e.name, known_); !near.empty()) {
-        message += "; did you mean " + near + "?";
+      std::string message = "unknown key; ";
+      if (const std::string near = Suggest(e.name, known_); !near.empty()) {
+        message += "did you mean " + near + "? (expected one of " + Join(known_, ", ") + ")";
       } else {
-        message += "; expected one of " + Join(known_, ", ");
+        message += "expected one of " + Join(known_, ", ");
       }
       ctx_.Fail(e.line, prefix_ + e.name, "", message);
     }

@@ -397,6 +397,12 @@ TEST(ScenarioLoaderErrors, UnknownTopLevelKeySuggestsTheClosest) {
   ExpectError("name: a\nsede: 3\n", 2, "sede", "unknown key; did you mean seed?");
 }
 
+TEST(ScenarioLoaderErrors, KeyWithoutItsUnitSuffixSuggestsTheField) {
+  ExpectError("traffic:\n  flow_rate: 900\n", 2, "traffic.flow_rate",
+              "unknown key; did you mean flow_rate_vph? (expected one of flow_rate_vph, "
+              "min_headway_s,");
+}
+
 TEST(ScenarioLoaderErrors, UnknownKeyWithoutNeighbourListsTheKnownKeys) {
   ExpectError("name: a\n\nwhatever: 3\n", 3, "whatever",
               "unknown key; expected one of name, seed, duration_s, intersection, traffic, ego, "
