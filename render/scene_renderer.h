@@ -62,7 +62,7 @@ struct CameraOptions {
 struct RenderOptions {
   int width = 1280;        // [px]
   int height = 720;        // [px]
-  int msaa_samples = 4;    // multisample anti-aliasing; 1 = off, ~4x faster on llvmpipe
+  int msaa_samples = 1;    // 4: 4x MSAA, smoother edges, ~5x the time on llvmpipe
   bool draw_hud = true;    // HUD panel and vehicle labels
   double font_size = 0.0;  // [px] HUD text size; 0: height / 34
   std::string font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";

@@ -62,6 +62,7 @@ TEST(GoldenImage, TopDownIntersectionMatchesGolden) {
   o.width = 160;
   o.height = 90;
   o.draw_hud = false;
+  o.msaa_samples = 4;  // the multisample path (the other tests use the default, 1)
   o.camera.half_extent = 18.0;
   SceneRenderer r(o, FourLegIntersection());
   const Image im = r.Render(FrameScene{});
