@@ -16,7 +16,7 @@
 # and at about t = 5.5 s Veh. 419 is some 47 m from its conflict point at 12.5 m/s, so an ego
 # that keeps moving toward the conflict point shows it a cooperative acceleration a_c (eq. 3)
 # above its threshold H = -0.15 m/s^2 and it yields by slowing down a little.
-# To be tuned against the ICMP planner (issue: ICMP evaluation).
+# To be tuned against the ICMP planner (issue 3).
 name: dense_platoon
 seed: 1              # seed of the drawn driver traits (reaction time, H_i, delta_i)
 duration_s: 60.0     # [s] simulated time before the run times out
