@@ -176,6 +176,28 @@ VideoWriter::VideoWriter(const std::filesystem::path& output, int width, int hei
   }
   pid_ = pid;
   stdin_fd_ = pipe_fds[1];
+  ::fcntl(stdin_fd_, F_SETPIPE_SZ, 1 << 20);  // fewer wake-ups per 3.7 MB frame; may fail
+  writer_ = std::thread(&VideoWriter::WriterLoop, this);
+}
+
+void VideoWriter::WriterLoop() {
+  std::vector<std::uint8_t> sending;
+  for (;;) {
+    {
+      std::unique_lock lock(mutex_);
+      cv_.wait(lock, [&] { return has_queued_ || stop_; });
+      if (!has_queued_) return;  // stopped, nothing left
+      sending.swap(queued_);
+      has_queued_ = false;
+    }
+    cv_.notify_all();
+    if (!WriteAll(stdin_fd_, sending.data(), sending.size())) {
+      std::lock_guard lock(mutex_);
+      write_failed_ = true;
+      cv_.notify_all();
+      return;
+    }
+  }
 }
 
 VideoWriter::~VideoWriter() {
@@ -207,6 +229,12 @@ void VideoWriter::Close() {
 
 std::string VideoWriter::Finish() {
   closed_ = true;
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (writer_.joinable()) writer_.join();  // sends what is queued, unless the pipe broke
   if (stdin_fd_ >= 0) ::close(stdin_fd_);
   stdin_fd_ = -1;
   std::string error;
@@ -224,6 +252,8 @@ std::string VideoWriter::Finish() {
     error = "ffmpeg was killed by signal " + std::to_string(WTERMSIG(status));
   } else if (WEXITSTATUS(status) != 0) {
     error = "ffmpeg exited with status " + std::to_string(WEXITSTATUS(status));
+  } else if (write_failed_) {
+    error = "ffmpeg stopped reading its input";
   } else if (frames_ == 0) {
     error = "no frames were written";
   }

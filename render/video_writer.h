@@ -1,8 +1,13 @@
 // H.264 video from rendered frames, by piping raw RGBA to an ffmpeg child process.
 #pragma once
 
+#include <condition_variable>
+#include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "common/fields.h"
 #include "render/image.h"
@@ -36,6 +41,8 @@ std::filesystem::path FindExecutable(const std::string& program);
 ///          -pix_fmt yuv420p -f mp4 <output>.partial
 /// without a shell, and renames the result to `output` only when ffmpeg succeeded, so a failed
 /// encode never leaves a truncated video. ffmpeg's stderr is captured and quoted in errors.
+/// A writer thread feeds the pipe, so the caller renders the next frame while ffmpeg reads
+/// this one (one frame in flight, one queued).
 class VideoWriter {
  public:
   /// Starts ffmpeg. Throws std::invalid_argument for odd or non-positive sizes (yuv420p needs
@@ -49,8 +56,9 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  /// Sends one frame. Precondition: image is width x height. Throws std::invalid_argument for a
-  /// size mismatch, std::runtime_error (quoting ffmpeg's stderr) when ffmpeg has exited.
+  /// Queues one frame (copied). Precondition: image is width x height. Throws
+  /// std::invalid_argument for a size mismatch, std::runtime_error (quoting ffmpeg's stderr)
+  /// once ffmpeg has stopped reading (noticed at this call or, at the latest, at Close()).
   void WriteFrame(const Image& image);
 
   /// Ends the stream, waits for ffmpeg and moves the video to `output`. Throws
@@ -64,6 +72,7 @@ class VideoWriter {
  private:
   // closes the pipe, waits; returns an empty string on success, else the error text
   std::string Finish();
+  void WriterLoop();
 
   std::filesystem::path output_;
   std::filesystem::path partial_;
@@ -74,6 +83,15 @@ class VideoWriter {
   int stdin_fd_ = -1;
   int stderr_fd_ = -1;
   bool closed_ = false;
+
+  // hand-over to the writer thread
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<std::uint8_t> queued_;  // the next frame to send
+  bool has_queued_ = false;
+  bool stop_ = false;
+  bool write_failed_ = false;
+  std::thread writer_;
 };
 
 }  // namespace turnlab::render
