@@ -419,6 +419,10 @@ class ExitSolver {
         a_(i, j) = aij;
       }
     }
+    const Eigen::Matrix3d a3 = a_;
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(a3);
+    a_ok_ = ldlt.info() == Eigen::Success && ldlt.isPositive() && a3.determinant() > 0.0;
+    if (a_ok_) a_inv_ = a3.inverse();
   }
 
   ExitCandidate Solve(double alpha) const {
@@ -433,7 +437,15 @@ class ExitSolver {
     const double j0 = Energy(q_, base);
     ExitCandidate best;
     SmallVec best_z;
-    for (int mask = 0; mask < 4; ++mask) {
+    if (a_ok_) {  // fast path: the unconstrained minimiser z = -A^-1 b, J = j0 + b.z
+      const Eigen::Vector3d z = -(a_inv_ * Eigen::Vector3d(b(0), b(1), b(2)));
+      if (z(1) >= beta_min_ && z(2) >= 0.0) {
+        best.energy = j0 + b(0) * z(0) + b(1) * z(1) + b(2) * z(2);
+        best_z = SmallVec(3);
+        best_z << z(0), z(1), z(2);
+      }
+    }
+    for (int mask = best_z.size() == 3 ? 4 : 0; mask < 4; ++mask) {
       const std::array<bool, 4> fixed{false, (mask & 1) != 0, (mask & 2) != 0, false};
       SmallVec fv = SmallVec::Zero(3);
       fv(1) = beta_min_;
@@ -463,6 +475,8 @@ class ExitSolver {
   std::array<std::array<Vec2, 6>, 3> dirs_;
   std::array<std::array<Vec2, 6>, 3> qe_;
   SmallMat a_ = SmallMat::Zero(3, 3);
+  Eigen::Matrix3d a_inv_ = Eigen::Matrix3d::Zero();
+  bool a_ok_ = false;
 };
 
 }  // namespace
@@ -615,7 +629,7 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
   const double beta_min = o.min_handle_fraction * exit_chord;
   const ExitSolver exit_solver(p.pc, p.u, scan.at_end, req.destination, hd, beta_min, q5);
   const double alpha = MinimiseScalar([&](double a) { return exit_solver.Solve(a).energy; },
-                                      beta_min, exit_chord, 12, 30);
+                                      beta_min, exit_chord, 10, 24);
   const ExitCandidate ex = exit_solver.Solve(alpha);
   if (ex.curve.control.empty()) {
     res.status = PathStatus::kInfeasible;

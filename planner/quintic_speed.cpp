@@ -274,10 +274,14 @@ class Checker {
   Checker(SpeedCheck* out, bool with_message) : out_(out), with_message_(with_message) {
     out_->feasible = true;
     out_->score = -kInf;
+    out_->bounds_score = -kInf;
   }
   // value - bound > 0 is a violation of `amount` = value - bound; `scale` normalises it
   void Add(SpeedConstraint c, double excess, double scale, double t) {
     const double score = excess / scale;
+    if (c >= SpeedConstraint::kSpeedMin && c <= SpeedConstraint::kLateral) {
+      out_->bounds_score = std::max(out_->bounds_score, score);
+    }
     if (score > out_->score) {
       out_->score = score;
       if (score > kFeasibleScore) {
@@ -450,15 +454,13 @@ SpeedNormalisation PoolNormalisation(const std::vector<SpeedProblem>& problems,
     for (double T : TimeGrid(t_lo, p.t_hi, o.time_grid)) {
       const double vs =
           std::clamp(JerkOptimalEndSpeed(p.v0, p.a0, p.length, T), p.v_end_min, p.v_end_max);
-      for (double v : {vs, p.v_end_min, p.v_end_max}) {
-        const Quintic q = FitQuintic(p.v0, p.a0, p.length, T, v);
-        if (!CheckQuintic(q, p, o.limits, false).feasible) continue;
-        const double j = JerkIntegral(q);
-        n.jerk_min = std::min(n.jerk_min, j);
-        n.jerk_max = std::max(n.jerk_max, j);
-        n.time_min = std::min(n.time_min, T);
-        n.time_max = std::max(n.time_max, T);
-      }
+      const Quintic q = FitQuintic(p.v0, p.a0, p.length, T, vs);
+      if (!CheckQuintic(q, p, o.limits, false).feasible) continue;
+      const double j = JerkIntegral(q);
+      n.jerk_min = std::min(n.jerk_min, j);
+      n.jerk_max = std::max(n.jerk_max, j);
+      n.time_min = std::min(n.time_min, T);
+      n.time_max = std::max(n.time_max, T);
     }
   }
   if (!(n.jerk_min <= n.jerk_max)) return {};
@@ -592,6 +594,7 @@ SpeedResult SolveSpeed(const SpeedProblem& p, const SpeedNormalisation& norm,
 
   // 1-D refinement: golden section in T between the grid neighbours along v = clamp(v*(T)),
   // infeasible points counting as +inf; only a feasible, cheaper point replaces the grid optimum
+  bool hit_infeasible = false;  // the 1-D search met the feasibility boundary
   if (o.polish && times.size() > 1) {
     const double dt = times[1] - times[0];
     const auto v_of = [&](double T) {
@@ -600,7 +603,10 @@ SpeedResult SolveSpeed(const SpeedProblem& p, const SpeedNormalisation& norm,
     const auto f = [&](double T) {
       ++res.checks;
       const Quintic q = FitQuintic(p.v0, p.a0, p.length, T, v_of(T));
-      if (!CheckQuintic(q, p, o.limits, false).feasible) return kInf;
+      if (!CheckQuintic(q, p, o.limits, false).feasible) {
+        hit_infeasible = true;
+        return kInf;
+      }
       return SpeedCost(JerkIntegral(q), T, norm, o.alpha);
     };
     double a = std::max(t_lo, T_best - dt), b = std::min(p.t_hi, T_best + dt);
@@ -627,7 +633,15 @@ SpeedResult SolveSpeed(const SpeedProblem& p, const SpeedNormalisation& norm,
   PolishData data{
       &p, &norm, &o, T_best, delta_best, p.t_hi - t_lo > 1e-9, p.v_end_max - p.v_end_min > 1e-9};
   const unsigned nv = (data.opt_t ? 1 : 0) + (data.opt_v ? 1 : 0);
-  if (o.polish && nv > 0) {
+  // COBYLA only where a constraint binds: when none is active at the 1-D optimum, for each T_e
+  // the best v_end is v*(T_e) and the 1-D search along it already found the optimum
+  const double margin =
+      CheckQuintic(FitQuintic(p.v0, p.a0, p.length, T_best, v_best), p, o.limits, false)
+          .bounds_score;
+  // the window bounds are handled exactly by the 1-D search (clamped v* is the best v_end in the
+  // window, the T_e bracket ends at the window); the other bounds need COBYLA when active
+  const bool active = hit_infeasible || margin > -o.active_margin;
+  if (o.polish && nv > 0 && active) {
     std::vector<double> x, lb, ub, step;
     const double dt = times.size() > 1 ? times[1] - times[0] : 0.0;
     if (data.opt_t) {

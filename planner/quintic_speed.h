@@ -19,8 +19,9 @@
 // closed form plus the window ends), candidates checked in order of cost until one is feasible;
 // then a golden-section search in T_e between the grid neighbours along v_end = v*(T_e), and
 // NLopt COBYLA polishing (T_e, delta), v_end = v*(T_e) + delta, under the bounds with the
-// constraint "largest normalised violation <= 0" (it matters where constraints bind, e.g.
-// alpha = 0). Every improvement is re-checked and kept only if feasible and cheaper.
+// constraint "largest normalised violation <= 0", run only when a constraint is active at the
+// 1-D optimum (otherwise v*(T_e) is the best v_end for every T_e and the 1-D optimum is the
+// optimum), e.g. alpha = 0. Every improvement is re-checked and kept only if feasible and cheaper.
 #pragma once
 
 #include <array>
@@ -62,6 +63,7 @@ struct SpeedOptions {
   int speed_grid = 4;        // [-] extra v_end samples per T_e (besides the optimum and the ends)
   bool polish = true;        // [-] golden-section + NLopt COBYLA polishing after the grid
   int max_evaluations = 30;  // [-] NLopt evaluation budget
+  double active_margin = 0.02;  // [-] normalised slack below which a constraint counts as active
   SpeedLimits limits;
 
   template <class V>
@@ -73,6 +75,9 @@ struct SpeedOptions {
     v(FieldInfo{"polish", "", "polish the grid optimum with NLopt"}, polish);
     v(FieldInfo{"max_evaluations", "", "NLopt evaluation budget", Range::AtLeast(1)},
       max_evaluations);
+    v(FieldInfo{"active_margin", "", "normalised slack below which a constraint is active",
+                Range::NonNegative()},
+      active_margin);
     v.Section("limits", "speed, acceleration, jerk and lateral bounds", limits);
   }
   std::vector<std::string> Validate() const { return ValidateFields(*this); }
@@ -153,10 +158,11 @@ const char* ToString(SpeedConstraint c);
 struct SpeedCheck {
   bool feasible = false;
   SpeedConstraint worst = SpeedConstraint::kNone;  // largest violation relative to its bound
-  double violation = 0.0;  // amount of the worst violation, in that constraint's unit
-  double time = 0.0;       // [s] where it occurs
-  double score = 0.0;      // [-] largest violation divided by its bound's scale (<= 0 feasible)
-  std::string message;     // every violated constraint with amount and time
+  double violation = 0.0;     // amount of the worst violation, in that constraint's unit
+  double time = 0.0;          // [s] where it occurs
+  double score = 0.0;         // [-] largest violation divided by its bound's scale (<= 0 feasible)
+  double bounds_score = 0.0;  // [-] the same over speed, accel, jerk and lateral bounds only
+  std::string message;        // every violated constraint with amount and time
 };
 
 /// Checks `q` against the boundary conditions, the duration and end-speed windows of `p` and
@@ -172,9 +178,10 @@ struct SpeedNormalisation {
   double jerk_min = 0.0, jerk_max = 0.0;  // [m^2/s^5]
   double time_min = 0.0, time_max = 0.0;  // [s]
 };
-/// Pools the ranges over the feasible bracketing-grid points of every problem (the conflict points
-/// of one candidate); problems with no feasible grid point contribute nothing. All infeasible:
-/// all zero ranges (every W is 0).
+/// Pools the ranges over the feasible points (T_e on the bracketing grid, v_end = clamp(v*(T_e)),
+/// the jerk-optimal end speed in the window) of every problem (the conflict points of one
+/// candidate); problems with no feasible grid point contribute nothing. All infeasible: all zero
+/// ranges (every W is 0). Solutions may fall slightly outside the ranges (W is not clamped).
 SpeedNormalisation PoolNormalisation(const std::vector<SpeedProblem>& problems,
                                      const SpeedOptions& options = {});
 /// alpha W_1(jerk_integral) + (1 - alpha) W_2(duration).
