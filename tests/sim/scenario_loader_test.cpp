@@ -551,9 +551,10 @@ TEST(ScenarioLoaderErrors, DuplicateKey) {
 }
 
 TEST(ScenarioLoaderErrors, PlannerNameNotAmongTheChoices) {
-  ExpectError("planner:\n  name: gpa\n", 2, "planner.name",
-              "= gpa: expected one of gap (did you mean gap?)");
-  ExpectError("planner:\n  name: magic\n", 2, "planner.name", "= magic: expected one of gap");
+  ExpectError("planner:\n  name: gpa\n", 2, "planner.name", "= gpa: expected one of ");
+  ExpectError("planner:\n  name: gpa\n", 2, "planner.name", "gap");
+  ExpectError("planner:\n  name: gpa\n", 2, "planner.name", "(did you mean gap?)");
+  ExpectError("planner:\n  name: magic\n", 2, "planner.name", "= magic: expected one of ");
 }
 
 TEST(ScenarioLoaderErrors, ListedVehicleWithALaneOutOfRange) {
@@ -625,6 +626,35 @@ TEST(ScenarioLoaderErrors, EveryFieldErrorIsReportedInFileOrder) {
   }
 }
 
+// Truncating a valid file anywhere, or replacing any one character, yields a scenario or a
+// ScenarioError with a message, never another exception or a crash.
+TEST(ScenarioLoaderErrors, DamagedFilesGiveScenarioErrorsOnly) {
+  const std::string text(EmbeddedScenario("dense_platoon"));
+  int errors = 0, loaded = 0;
+  auto attempt = [&](const std::string& yaml) {
+    try {
+      LoadScenarioText(yaml, "damaged.yaml");
+      ++loaded;
+    } catch (const ScenarioError& e) {
+      ++errors;
+      EXPECT_EQ(std::string(e.what()).rfind("damaged.yaml", 0), 0u) << e.what();
+      EXPECT_FALSE(e.message().empty());
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "unexpected exception " << e.what() << " for:\n" << yaml;
+    }
+  };
+  for (std::size_t n = 0; n < text.size(); n += 3) attempt(text.substr(0, n));
+  for (std::size_t i = 0; i < text.size(); i += 5) {
+    for (const char c : {':', '-', '[', '{', 'x', '\t', '"'}) {
+      std::string damaged = text;
+      damaged[i] = c;
+      attempt(damaged);
+    }
+  }
+  EXPECT_GT(errors, 100);
+  EXPECT_GT(loaded, 10);
+}
+
 // ---------------------------------------------------------------------------------------------
 // reference and docs
 
@@ -652,7 +682,11 @@ TEST(ScenarioReference, ListsEveryFieldWithUnitDefaultAndRange) {
   EXPECT_NE(ref.find("| `intersection.lane_width_m` | number | m | 3.5 | [2.5, 5] | lane width |"),
             std::string::npos)
       << ref;
-  EXPECT_NE(ref.find("| `planner.name` | string | - | `gap` | `gap` |"), std::string::npos);
+  const std::string planner_row =
+      "| `planner.name` | string | - | `" + Scenario{}.planner.name + "` | ";
+  const std::size_t row = ref.find(planner_row);
+  ASSERT_NE(row, std::string::npos) << ref;
+  EXPECT_NE(ref.find("`gap`", row + planner_row.size()), std::string::npos);
   EXPECT_NE(ref.find("| `traffic.vehicles[i].threshold_h_mps2` | number | m/s^2 | drawn |"),
             std::string::npos);
 }
