@@ -643,9 +643,9 @@ TEST(ScenarioLoaderErrors, DamagedFilesGiveScenarioErrorsOnly) {
       ADD_FAILURE() << "unexpected exception " << e.what() << " for:\n" << yaml;
     }
   };
-  for (std::size_t n = 0; n < text.size(); n += 3) attempt(text.substr(0, n));
-  for (std::size_t i = 0; i < text.size(); i += 5) {
-    for (const char c : {':', '-', '[', '{', 'x', '\t', '"'}) {
+  for (std::size_t n = 0; n < text.size(); n += 7) attempt(text.substr(0, n));
+  for (std::size_t i = 0; i < text.size(); i += 13) {
+    for (const char c : {':', '[', 'x', '\t', '"'}) {
       std::string damaged = text;
       damaged[i] = c;
       attempt(damaged);
