@@ -150,6 +150,55 @@ double QuadraticValue(double j0, const SmallMat& a, const SmallVec& b, const Sma
   return j0 + 2.0 * b.dot(z) + z.dot(a * z);
 }
 
+// The unconstrained minimiser over z of J(base + sum_i z_i E_i) for fixed directions E and a
+// varying base: A = E^T Q E is factorised once, then z = -A^-1 b and J = J(base) + b.z.
+template <int NP, int NV>
+class AffineQp {
+ public:
+  AffineQp(const std::vector<double>& q, const std::array<std::array<Vec2, NP>, NV>& dirs) : q_(q) {
+    for (int i = 0; i < NV; ++i) {
+      for (int l = 0; l < NP; ++l) {
+        Vec2 acc;
+        for (int k = 0; k < NP; ++k) acc += dirs[i][k] * q_[k * NP + l];
+        qe_[i][l] = acc;
+      }
+    }
+    Eigen::Matrix<double, NV, NV> a;
+    for (int i = 0; i < NV; ++i) {
+      for (int j = 0; j < NV; ++j) {
+        double aij = 0.0;
+        for (int l = 0; l < NP; ++l) aij += Dot(qe_[i][l], dirs[j][l]);
+        a(i, j) = aij;
+      }
+    }
+    const Eigen::LDLT<Eigen::Matrix<double, NV, NV>> ldlt(a);
+    ok_ = ldlt.info() == Eigen::Success && ldlt.isPositive() && a.determinant() > 0.0;
+    if (ok_) a_inv_ = a.inverse();
+  }
+  bool ok() const { return ok_; }
+  /// J at the minimiser for `base`; writes the minimiser to z.
+  double Solve(const std::array<Vec2, NP>& base, Eigen::Matrix<double, NV, 1>* z) const {
+    Eigen::Matrix<double, NV, 1> b;
+    for (int i = 0; i < NV; ++i) {
+      double bi = 0.0;
+      for (int l = 0; l < NP; ++l) bi += Dot(qe_[i][l], base[l]);
+      b(i) = bi;
+    }
+    *z = -(a_inv_ * b);
+    double j0 = 0.0;
+    for (int k = 0; k < NP; ++k) {
+      for (int l = 0; l < NP; ++l) j0 += q_[k * NP + l] * Dot(base[k], base[l]);
+    }
+    return j0 + b.dot(*z);
+  }
+
+ private:
+  const std::vector<double>& q_;
+  std::array<std::array<Vec2, NP>, NV> qe_;
+  Eigen::Matrix<double, NV, NV> a_inv_ = Eigen::Matrix<double, NV, NV>::Zero();
+  bool ok_ = false;
+};
+
 // Golden-section minimisation of f on [lo, hi] after a coarse grid of `grid` points.
 template <class F>
 double MinimiseScalar(F&& f, double lo, double hi, int grid = 16, int iterations = 40) {
@@ -532,25 +581,20 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
       z.assign(zz.data(), zz.data() + 4);
     }
   } else {
-    // for fixed mu: (a, lambda) from a 2x2 solve; mu by a 1-D search
+    // for fixed mu: (a, lambda) from a 2x2 solve (A factorised once); mu by a 1-D search
     const double k = (4.0 / 3.0) * *p.pinned_curvature;
     const Vec2 n0 = Perp(p.h0);
-    auto reduced = [&](double mu, SmallVec* zz) {
-      AffineCurve c;
-      c.base = {p.p0, p.p0 + p.h0 * mu, p.p0 + n0 * (k * mu * mu), p.pc, p.pc};
-      c.dirs = {{Vec2{}, Vec2{}, p.h0, Vec2{}, Vec2{}}, {Vec2{}, Vec2{}, Vec2{}, -p.u, Vec2{}}};
-      SmallMat a;
-      SmallVec b;
-      QuadraticTerms(p.q, c, &a, &b);
-      if (!SolveReduced(a, b, {false, false, false, false}, SmallVec::Zero(2), zz)) {
-        return std::numeric_limits<double>::infinity();
-      }
-      return QuadraticValue(Energy(p.q, c.base), a, b, *zz);
+    const AffineQp<5, 2> qp(
+        p.q, {{{Vec2{}, Vec2{}, p.h0, Vec2{}, Vec2{}}, {Vec2{}, Vec2{}, Vec2{}, -p.u, Vec2{}}}});
+    Eigen::Vector2d zz;
+    auto reduced = [&](double mu) {
+      return qp.Solve({p.p0, p.p0 + p.h0 * mu, p.p0 + n0 * (k * mu * mu), p.pc, p.pc}, &zz);
     };
-    SmallVec zz;
-    const double mu =
-        MinimiseScalar([&](double m) { return reduced(m, &zz); }, handle_min, 2.0 * chord);
-    if (std::isfinite(reduced(mu, &zz))) z = {mu, zz(0), zz(1)};
+    if (qp.ok()) {
+      const double mu = MinimiseScalar(reduced, handle_min, 2.0 * chord);
+      const double j = reduced(mu);
+      if (std::isfinite(j) && zz.allFinite()) z = {mu, zz(0), zz(1)};
+    }
   }
 
   const int nv = p.num_vars();

@@ -55,8 +55,8 @@ struct BezierPathOptions {
   double min_handle_fraction = 0.02;  // [-] mu, lambda >= this times |P_c - P_0|
   int check_samples = 100;            // [-] tau grid for the curvature check of each segment
   int constraint_samples = 40;        // [-] tau grid of the NLopt curvature constraints
-  int path_samples = 60;              // [-] samples per segment in the returned Path
-  int max_evaluations = 400;          // [-] NLopt evaluation budget per attempt
+  int path_samples = 40;      // [-] samples per segment of the returned Path (~0.4 m on a turn)
+  int max_evaluations = 400;  // [-] NLopt evaluation budget per attempt
 
   template <class V>
   void VisitFields(V&& v) {
