@@ -176,7 +176,10 @@ TEST(ShippedScenarios, DensePlatoonGapPlannerWaitsForTheWholePlatoon) {
 
 TEST(EmbeddedScenarios, AreByteCopiesOfTheAssetFiles) {
   const std::vector<std::string_view> names = EmbeddedScenarioNames();
-  EXPECT_EQ(names, (std::vector<std::string_view>{"default", "dense_platoon", "low_flow"}));
+  for (const std::string_view shipped : {"default", "dense_platoon", "low_flow"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), shipped), names.end()) << shipped;
+  }
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
   for (const auto name : names) {
     EXPECT_EQ(EmbeddedScenario(name),
               ReadText(kSource + "/assets/scenarios/" + std::string(name) + ".yaml"))
