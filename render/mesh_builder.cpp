@@ -119,6 +119,42 @@ void MeshBuilder::Emit(const Vec3& p, const std::array<std::uint8_t, 4>& c) {
                    c[1], c[2], c[3]});
 }
 
+void MeshBuilder::FringeLoop(const std::vector<Vec3>& loop, const std::array<std::uint8_t, 4>& c) {
+  const std::size_t n = loop.size();
+  if (fringe_ <= 0.0 || n < 3) return;
+  std::vector<Vertex>& out = fringe_out_ != nullptr ? *fringe_out_ : *out_;
+  // outward offsets at the vertices: mitred right-hand normals of the edges
+  std::vector<Vec2> outer(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p = loop[(i + n - 1) % n];
+    const Vec3& q = loop[i];
+    const Vec3& r = loop[(i + 1) % n];
+    const Vec2 n0 = -Perp(Normalized(Vec2{q.x - p.x, q.y - p.y}));
+    const Vec2 n1 = -Perp(Normalized(Vec2{r.x - q.x, r.y - q.y}));
+    const Vec2 miter = Normalized(n0 + n1);
+    const double cos_half = std::max(Dot(miter, n1), 0.5);  // mitre limit 2
+    outer[i] = Vec2{q.x, q.y} + miter * (fringe_ / cos_half);
+  }
+  const std::array<std::uint8_t, 4> clear = {c[0], c[1], c[2], 0};
+  const auto emit = [&](const Vec3& p, const std::array<std::uint8_t, 4>& col) {
+    out.push_back({static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z),
+                   col[0], col[1], col[2], col[3]});
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = (i + 1) % n;
+    // edges along the x or y axis do not alias in a north-up view from above: no fringe
+    const double dx = std::abs(loop[j].x - loop[i].x), dy = std::abs(loop[j].y - loop[i].y);
+    if (dx <= 1e-4 * dy || dy <= 1e-4 * dx) continue;
+    const Vec3 oi{outer[i].x, outer[i].y, loop[i].z}, oj{outer[j].x, outer[j].y, loop[j].z};
+    emit(loop[i], c);
+    emit(loop[j], c);
+    emit(oj, clear);
+    emit(loop[i], c);
+    emit(oj, clear);
+    emit(oi, clear);
+  }
+}
+
 void MeshBuilder::Triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Color& color) {
   const Vec3 n = Unit(CrossV(Sub(b, a), Sub(c, a)));
   const auto baked = Bake(color, Shade(n.x, n.y, n.z));
@@ -143,6 +179,16 @@ void MeshBuilder::FlatPolygon(const std::vector<Vec2>& outline, double z, const 
   const auto baked = Bake(color, 1.0);
   for (const auto& t : TriangulatePolygon(outline)) {
     for (int i : t) Emit({outline[i].x, outline[i].y, z}, baked);
+  }
+  if (fringe_ > 0.0) {
+    double area2 = 0.0;
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+      area2 += Cross(outline[i], outline[(i + 1) % outline.size()]);
+    }
+    std::vector<Vec3> loop;
+    for (const Vec2& q : outline) loop.push_back({q.x, q.y, z});
+    if (area2 < 0.0) std::reverse(loop.begin(), loop.end());
+    FringeLoop(loop, baked);
   }
 }
 
@@ -175,6 +221,12 @@ void MeshBuilder::Ribbon(const std::vector<Vec2>& raw, double width, double z, c
     Emit({right[i].x, right[i].y, z}, baked);
     Emit({left[i + 1].x, left[i + 1].y, z}, baked);
     Emit({left[i].x, left[i].y, z}, baked);
+  }
+  if (fringe_ > 0.0) {  // the outline: forward along the right edge, back along the left
+    std::vector<Vec3> loop;
+    for (const Vec2& q : right) loop.push_back({q.x, q.y, z});
+    for (auto it = left.rbegin(); it != left.rend(); ++it) loop.push_back({it->x, it->y, z});
+    FringeLoop(loop, baked);
   }
 }
 
@@ -215,6 +267,14 @@ void MeshBuilder::Disc(const Vec2& center, double radius, double z, const Color&
     Emit({center.x + radius * std::cos(a0), center.y + radius * std::sin(a0), z}, baked);
     Emit({center.x + radius * std::cos(a1), center.y + radius * std::sin(a1), z}, baked);
   }
+  if (fringe_ > 0.0) {
+    std::vector<Vec3> loop;
+    for (int k = 0; k < segments; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / segments;
+      loop.push_back({center.x + radius * std::cos(a), center.y + radius * std::sin(a), z});
+    }
+    FringeLoop(loop, baked);
+  }
 }
 
 void MeshBuilder::RectRing(const Pose2& pose, double hx, double hy, double margin, double band,
@@ -229,6 +289,9 @@ void MeshBuilder::RectRing(const Pose2& pose, double hx, double hy, double margi
     const int n = (k + 1) % 4;
     for (const Vec3& v : {out[k], out[n], in[n], out[k], in[n], in[k]}) Emit(v, baked);
   }
+  // pose-frame order +x+y, -x+y, -x-y, +x-y is counter-clockwise; the inner edge reversed
+  FringeLoop({out[0], out[1], out[2], out[3]}, baked);
+  FringeLoop({in[3], in[2], in[1], in[0]}, baked);
 }
 
 void MeshBuilder::Box(const Pose2& pose, double cx, double cy, double hx, double hy, double z0,
@@ -245,6 +308,7 @@ void MeshBuilder::Box(const Pose2& pose, double cx, double cy, double hx, double
     const int n = (k + 1) % 4;
     OutwardQuad(*this, b[k], b[n], t[n], t[k], c, color);
   }
+  FringeLoop({t[0], t[1], t[2], t[3]}, Bake(color, 1.0));  // the top face's outline
 }
 
 void MeshBuilder::Cabin(const Pose2& pose, double bcx, double bx, double by, double rcx, double rx,
@@ -261,6 +325,7 @@ void MeshBuilder::Cabin(const Pose2& pose, double bcx, double bx, double by, dou
     const int n = (k + 1) % 4;
     OutwardQuad(*this, b[k], b[n], t[n], t[k], c, glass);
   }
+  FringeLoop({t[0], t[1], t[2], t[3]}, Bake(roof, 1.0));  // the roof's outline
 }
 
 void MeshBuilder::Wheel(const Vec3& center, const Vec3& axle, const Vec3& up, double radius,

@@ -273,11 +273,15 @@ struct SceneRenderer::Impl {
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
   std::size_t dynamic_capacity = 0, hud_capacity = 0;  // [bytes] of the streaming buffers
   int static_vertices = 0;
-  int overlay_vertices = 0, opaque_vertices = 0;
+  int static_fringe_start = 0;  // static vertices from here on are fringes
+  int overlay_vertices = 0, opaque_vertices = 0, fringe_vertices = 0;
+  StaticScene scene;    // kept to rebuild the static geometry when the fringe width changes
+  double fringe = 0.0;  // [m] edge anti-aliasing fringe: one pixel in the bird's-eye view
 
   // per-frame scratch, kept to avoid allocations
   std::vector<Vertex> dynamic;
   std::vector<Vertex> opaque;
+  std::vector<Vertex> fringes;
   std::vector<HudVertex> hud;
   std::vector<internal::GlyphQuad> quads;
 
@@ -319,8 +323,12 @@ void Stream(GLuint vbo, const void* data, std::size_t bytes, std::size_t& capaci
 }
 
 // the grass plane comes first (6 vertices): the bird's-eye view skips it and clears to its colour
-void BuildStatic(const StaticScene& s, const Palette& p, std::vector<Vertex>* out) {
+// fringes go to `fringes`: drawn blended after all of the static scene (each lies outside its
+// shape, so it hardly ever falls on a later layer)
+void BuildStatic(const StaticScene& s, const Palette& p, double fringe, std::vector<Vertex>* out,
+                 std::vector<Vertex>* fringes) {
   MeshBuilder mb(out);
+  mb.SetFringe(fringe, fringes);
   const double g = kGroundHalfSize;
   mb.FlatPolygon({{-g, -g}, {g, -g}, {g, g}, {-g, g}}, 0.0, s.ground);
   const auto kind_color = [&](SurfaceKind k) {
@@ -408,6 +416,7 @@ SceneRenderer::SceneRenderer(const RenderOptions& options, const StaticScene& sc
   ValidateStatic(scene);
   impl_ = std::make_unique<Impl>(options_);
   impl_->ground = scene.ground;
+  impl_->scene = scene;
   gl::Load(&OsmesaContext::GetProcAddress);
   SetCamera(options_.camera);
   Impl& m = *impl_;
@@ -418,15 +427,11 @@ SceneRenderer::SceneRenderer(const RenderOptions& options, const StaticScene& sc
   m.hud_viewport = gl::GetUniformLocation(m.hud_program, "u_viewport");
   m.hud_atlas = gl::GetUniformLocation(m.hud_program, "u_atlas");
 
-  // static geometry: built and uploaded once
-  std::vector<Vertex> vertices;
-  BuildStatic(scene, palette_, &vertices);
-  m.static_vertices = static_cast<int>(vertices.size());
+  // static geometry: built and uploaded once (again only when SetCamera changes the fringe)
   gl::GenVertexArrays(1, &m.static_vao);
   gl::GenBuffers(1, &m.static_vbo);
   SetupWorldVao(m.static_vao, m.static_vbo);
-  gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
-                 vertices.data(), GL_STATIC_DRAW);
+  UploadStatic();
   gl::GenVertexArrays(1, &m.dynamic_vao);
   gl::GenBuffers(1, &m.dynamic_vbo);
   SetupWorldVao(m.dynamic_vao, m.dynamic_vbo);
@@ -494,15 +499,37 @@ SceneRenderer::~SceneRenderer() = default;
 void SceneRenderer::SetCamera(const CameraOptions& camera) {
   const auto errors = ValidateFields(camera, "camera.");
   if (!errors.empty()) throw std::invalid_argument("render options: " + errors.front());
-  impl_->mode = ParseCameraMode(camera.mode);
-  impl_->camera = camera;
+  Impl& m = *impl_;
+  m.mode = ParseCameraMode(camera.mode);
+  m.camera = camera;
   options_.camera = camera;
+  // without MSAA, flat outlines seen from above get a one-pixel alpha fringe
+  const double fringe = m.mode == CameraMode::kBirdsEye && options_.msaa_samples <= 1
+                            ? 2.0 * camera.half_extent / options_.height
+                            : 0.0;
+  if (fringe != m.fringe) {
+    m.fringe = fringe;
+    if (m.static_vbo != 0) UploadStatic();
+  }
+}
+
+void SceneRenderer::UploadStatic() {
+  Impl& m = *impl_;
+  m.context.MakeCurrent();
+  std::vector<Vertex> vertices, fringes;
+  BuildStatic(m.scene, palette_, m.fringe, &vertices, &fringes);
+  m.static_fringe_start = static_cast<int>(vertices.size());
+  vertices.insert(vertices.end(), fringes.begin(), fringes.end());
+  m.static_vertices = static_cast<int>(vertices.size());
+  gl::BindBuffer(GL_ARRAY_BUFFER, m.static_vbo);
+  gl::BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
+                 vertices.data(), GL_STATIC_DRAW);
 }
 
 std::string SceneRenderer::gl_description() const { return impl_->context.description(); }
 int SceneRenderer::static_triangles() const { return impl_->static_vertices / 3; }
 int SceneRenderer::dynamic_triangles() const {
-  return (impl_->overlay_vertices + impl_->opaque_vertices) / 3;
+  return (impl_->overlay_vertices + impl_->opaque_vertices + impl_->fringe_vertices) / 3;
 }
 
 std::optional<Vec2> SceneRenderer::ProjectToPixel(const FrameScene& frame, const Vec3& p) const {
@@ -530,7 +557,10 @@ void SceneRenderer::RenderInto(const FrameScene& frame, Image& image) {
   // dynamic geometry: flat overlays first (ring, path, conflict points), then vehicles
   m.dynamic.clear();
   m.opaque.clear();
+  m.fringes.clear();
   MeshBuilder overlay(&m.dynamic), solid(&m.opaque);
+  overlay.SetFringe(m.fringe);
+  solid.SetFringe(m.fringe, &m.fringes);
   for (const Vehicle& v : frame.vehicles) {
     if (v.role == VehicleRole::kCooperating) {
       overlay.RectRing(v.pose, 0.5 * v.length, 0.5 * v.width, 0.35, 0.45, kZOverlay,
@@ -547,7 +577,9 @@ void SceneRenderer::RenderInto(const FrameScene& frame, Image& image) {
   for (const Vehicle& v : frame.vehicles) BuildVehicle(v, palette_, wheels, solid);
   m.overlay_vertices = static_cast<int>(m.dynamic.size());
   m.opaque_vertices = static_cast<int>(m.opaque.size());
+  m.fringe_vertices = static_cast<int>(m.fringes.size());
   m.dynamic.insert(m.dynamic.end(), m.opaque.begin(), m.opaque.end());
+  m.dynamic.insert(m.dynamic.end(), m.fringes.begin(), m.fringes.end());
   gl::BindVertexArray(m.dynamic_vao);
   Stream(m.dynamic_vbo, m.dynamic.data(), m.dynamic.size() * sizeof(Vertex), m.dynamic_capacity);
 
@@ -564,18 +596,29 @@ void SceneRenderer::RenderInto(const FrameScene& frame, Image& image) {
   // ground layers in painter's order without depth: the camera is above the road, so the road
   // never hides a vehicle, and vehicles need only test against each other
   gl::Disable(GL_DEPTH_TEST);
+  gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
   gl::Disable(GL_BLEND);
   gl::BindVertexArray(m.static_vao);
   const int skip = chase ? 0 : kGroundVertices;
-  gl::DrawArrays(GL_TRIANGLES, skip, m.static_vertices - skip);
-  gl::BindVertexArray(m.dynamic_vao);
+  gl::DrawArrays(GL_TRIANGLES, skip, m.static_fringe_start - skip);
   gl::Enable(GL_BLEND);
-  gl::BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+  if (m.static_vertices > m.static_fringe_start) {
+    gl::DrawArrays(GL_TRIANGLES, m.static_fringe_start, m.static_vertices - m.static_fringe_start);
+  }
+  gl::BindVertexArray(m.dynamic_vao);
   if (m.overlay_vertices > 0) gl::DrawArrays(GL_TRIANGLES, 0, m.overlay_vertices);
   gl::Disable(GL_BLEND);
   gl::Enable(GL_DEPTH_TEST);
   gl::DepthFunc(GL_LESS);
   if (m.opaque_vertices > 0) gl::DrawArrays(GL_TRIANGLES, m.overlay_vertices, m.opaque_vertices);
+  if (m.fringe_vertices > 0) {  // vehicle outlines seen from above, blended over what is below
+    gl::Enable(GL_BLEND);
+    gl::DepthMask(GL_FALSE);
+    gl::DepthFunc(GL_LEQUAL);
+    gl::DrawArrays(GL_TRIANGLES, m.overlay_vertices + m.opaque_vertices, m.fringe_vertices);
+    gl::DepthMask(GL_TRUE);
+    gl::Disable(GL_BLEND);
+  }
   gl::Disable(GL_DEPTH_TEST);
 
   // HUD: panel and text in pixel coordinates

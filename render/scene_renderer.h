@@ -62,7 +62,8 @@ struct CameraOptions {
 struct RenderOptions {
   int width = 1280;        // [px]
   int height = 720;        // [px]
-  int msaa_samples = 1;    // 4: 4x MSAA, smoother edges, ~5x the time on llvmpipe
+  int msaa_samples = 1;    // 4: 4x MSAA, ~5x the time on llvmpipe; 1: no MSAA, and the
+                           // bird's-eye view anti-aliases flat outlines with 1 px fringes
   bool draw_hud = true;    // HUD panel and vehicle labels
   double font_size = 0.0;  // [px] HUD text size; 0: height / 34
   std::string font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
@@ -148,6 +149,7 @@ class SceneRenderer {
   int dynamic_triangles() const;
 
  private:
+  void UploadStatic();
   struct Impl;
   RenderOptions options_;
   Palette palette_;

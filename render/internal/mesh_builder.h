@@ -33,6 +33,15 @@ class MeshBuilder {
  public:
   explicit MeshBuilder(std::vector<Vertex>* out) : out_(out) {}
 
+  /// Edge anti-aliasing for views from straight above: every flat outline then gets a fringe
+  /// `width` [m] wide (one pixel) outside it whose alpha falls from the colour's to 0. Fringes
+  /// go to `fringe_out`, or right after their shape (painter's order) when it is null.
+  /// Width 0 turns fringes off.
+  void SetFringe(double width, std::vector<Vertex>* fringe_out = nullptr) {
+    fringe_ = width;
+    fringe_out_ = fringe_out;
+  }
+
   void Triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Color& color);
   /// A quad a-b-c-d (in order around its edge), shaded by its normal (from a, b, c).
   void Quad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Color& color);
@@ -66,7 +75,11 @@ class MeshBuilder {
 
  private:
   void Emit(const Vec3& p, const std::array<std::uint8_t, 4>& c);
+  // the fringe of a closed counter-clockwise outline (in x-y) at its vertices' heights
+  void FringeLoop(const std::vector<Vec3>& loop, const std::array<std::uint8_t, 4>& c);
   std::vector<Vertex>* out_;
+  std::vector<Vertex>* fringe_out_ = nullptr;
+  double fringe_ = 0.0;
 };
 
 }  // namespace turnlab::render::internal

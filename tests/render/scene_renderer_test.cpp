@@ -95,6 +95,38 @@ TEST(SceneRenderer, ChaseCameraPutsTheEgoInTheLowerMiddle) {
              3, "ego roof in the chase view");
 }
 
+// pixels that are neither the ground nor the disc colour (within 2 per channel)
+int BlendedPixels(const Image& im, const std::array<int, 3>& a, const std::array<int, 3>& b) {
+  int n = 0;
+  for (int y = 0; y < im.height; ++y) {
+    for (int x = 0; x < im.width; ++x) {
+      const auto c = Rgb(im, x, y);
+      const auto is = [&](const std::array<int, 3>& k) {
+        return std::abs(c[0] - k[0]) <= 2 && std::abs(c[1] - k[1]) <= 2 &&
+               std::abs(c[2] - k[2]) <= 2;
+      };
+      n += !is(a) && !is(b);
+    }
+  }
+  return n;
+}
+
+TEST(SceneRenderer, BirdsEyeOutlinesAreAntiAliasedWithAndWithoutMsaa) {
+  // a red disc of radius 2 m (9 px): its rim, ~57 px around, must blend into the ground
+  FrameScene f;
+  const Color red{1.0f, 0.0f, 0.0f, 1.0f};
+  f.conflict_points.push_back({{0.3, 0.2}, 2.0, red});
+  const StaticScene scene;
+  for (int msaa : {1, 4}) {
+    RenderOptions o = SmallBirdsEye();
+    o.msaa_samples = msaa;
+    SceneRenderer r(o, scene);
+    const int blended = BlendedPixels(r.Render(f), Bytes(scene.ground), Bytes(red));
+    EXPECT_GT(blended, 30) << "msaa " << msaa;
+    EXPECT_LT(blended, 200) << "msaa " << msaa;  // only the rim
+  }
+}
+
 TEST(SceneRenderer, ChaseCameraWithoutEgoIsRejected) {
   RenderOptions o = SmallBirdsEye();
   o.camera.mode = "chase";
