@@ -12,17 +12,20 @@
 namespace turnlab::planner {
 namespace {
 
-constexpr double kTimeEps = 1e-6;        // [s] shortest pair considered
-constexpr double kRateTol = 1e-6;        // [rad/s] golden-section tolerance of the steer rate
-constexpr double kAccelTol = 1e-5;       // [m/s^2] golden-section tolerance of the acceleration
-constexpr double kRefineBracket = 0.02;  // [rad/s] half-width of the final steer-rate search
+constexpr double kTimeEps = 1e-6;          // [s] shortest pair considered
+constexpr double kRateTol = 1e-5;          // [rad/s] golden-section tolerance of the steer rate
+constexpr double kAccelTol = 1e-4;         // [m/s^2] golden-section tolerance of the acceleration
+constexpr double kRefineBracket = 0.02;    // [rad/s] half-width of the final steer-rate search
+constexpr int kGaussNewtonIterations = 4;  // [-] iterations of the fast path
+constexpr double kConverged = 1e-6;        // [-] score below which Gauss-Newton stops
+constexpr double kDiffA = 1e-4;            // [m/s^2] finite-difference step of the acceleration
+constexpr double kDiffR = 1e-5;            // [rad/s] finite-difference step of the steer rate
 constexpr double kGolden = 0.6180339887498949;  // (sqrt(5) - 1) / 2
 
-// Five-point Gauss-Legendre nodes and weights on [-1, 1].
-constexpr double kGlX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
-                            0.9061798459386640};
-constexpr double kGlW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                            0.4786286704993665, 0.2369268850561891};
+// Three-point Gauss-Legendre nodes and weights on [-1, 1] (exact to degree 5; over a pair the
+// integrand v(t) cos(yaw(t)) is smooth and its error is below 1e-9 m at 0.1 s).
+constexpr double kGlX[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
+constexpr double kGlW[3] = {0.5555555555555556, 0.8888888888888888, 0.5555555555555556};
 
 // One pair's data, fixed over the search.
 struct PairProblem {
@@ -41,8 +44,14 @@ struct PairProblem {
   double r_lo = 0.0, r_hi = 0.0;                      // [rad/s]
 };
 
-// The model rolled forward under (a, r) and its errors against the planned end state.
-PairError Evaluate(const PairProblem& q, double a, double r) {
+// The model rolled forward under (a, r): the errors against the planned end state and the
+// weighted signed residuals (x, y, heading, steer, speed) for the Gauss-Newton step.
+struct Evaluation {
+  PairError e;
+  double res[5] = {};
+};
+
+Evaluation Evaluate(const PairProblem& q, double a, double r) {
   // time moving: the car stops at v = 0 and stays
   double te = q.dt;
   if (a < 0.0 && q.v0 + a * q.dt < 0.0) te = q.v0 > 0.0 ? -q.v0 / a : 0.0;
@@ -67,7 +76,7 @@ PairError Evaluate(const PairProblem& q, double a, double r) {
   Vec2 p = q.p0;
   if (te > 0.0) {
     const double half = 0.5 * te;
-    for (int i = 0; i < 5; ++i) {
+    for (int i = 0; i < 3; ++i) {
       const double t = half * (1.0 + kGlX[i]);
       const double yaw = q.yaw0 + yaw_at(t);
       const double w = kGlW[i] * half * (q.v0 + a * t);
@@ -75,16 +84,27 @@ PairError Evaluate(const PairProblem& q, double a, double r) {
       p.y += w * std::sin(yaw);
     }
   }
-  PairError e;
+  double dh = q.yaw0 + yaw_at(te) - q.yaw1;
+  if (std::abs(dh) > kPi) dh = AngleDiff(dh, 0.0);
+  Evaluation ev;
+  PairError& e = ev.e;
+  const Vec2 dp = p - q.p1;
+  const double dd = q.d0 + r * q.dt - q.d1;
+  const double dv = std::max(0.0, q.v0 + a * q.dt) - q.v1;
   e.accel = a;
   e.steer_rate = r;
-  e.position_m = Distance(p, q.p1);
-  e.heading_rad = std::abs(AngleDiff(q.yaw0 + yaw_at(te), q.yaw1));
-  e.steer_rad = std::abs(q.d0 + r * q.dt - q.d1);
-  e.speed_mps = std::abs(std::max(0.0, q.v0 + a * q.dt) - q.v1);
+  e.position_m = std::sqrt(dp.x * dp.x + dp.y * dp.y);
+  e.heading_rad = std::abs(dh);
+  e.steer_rad = std::abs(dd);
+  e.speed_mps = std::abs(dv);
   e.score = std::max(std::max(e.position_m * q.w_p, e.heading_rad * q.w_h),
                      std::max(e.steer_rad * q.w_d, e.speed_mps * q.w_v));
-  return e;
+  ev.res[0] = dp.x * q.w_p;
+  ev.res[1] = dp.y * q.w_p;
+  ev.res[2] = dh * q.w_h;
+  ev.res[3] = dd * q.w_d;
+  ev.res[4] = dv * q.w_v;
+  return ev;
 }
 
 // Golden-section search of f over [lo, hi] down to `tol`; returns the best point evaluated,
@@ -289,22 +309,51 @@ PairError MinPairError(const TrajectoryPoint& from, const TrajectoryPoint& to,
     a0 = q.w_v > 0.0 ? a_v : q.a_lo;
   }
   a0 = std::clamp(a0, q.a_lo, q.a_hi);
-  // steer rate guess: hold the steer
-  const double r0 = std::clamp(0.0, q.r_lo, q.r_hi);
-  PairError best = Evaluate(q, a0, r0);
+  // steer rate guess: the one reaching the planned end steer
+  const double r0 = std::clamp((q.d1 - q.d0) / q.dt, q.r_lo, q.r_hi);
 
-  // (2) steer rate at a0, (3) acceleration at that rate, (4) steer rate again, narrowly
-  double a = a0;
+  // (2) projected Gauss-Newton on the weighted residuals (forward-difference Jacobian, box
+  // clamped, Levenberg damping for a column that vanishes, e.g. r at standstill)
+  Evaluation cur = Evaluate(q, a0, r0);
+  PairError best = cur.e;
+  double a = a0, r = r0;
+  for (int it = 0; it < kGaussNewtonIterations && best.score > kConverged; ++it) {
+    const double ha = a + kDiffA <= q.a_hi ? kDiffA : -kDiffA;
+    const double hr = r + kDiffR <= q.r_hi ? kDiffR : -kDiffR;
+    const Evaluation ea = Evaluate(q, a + ha, r), er = Evaluate(q, a, r + hr);
+    double jaa = 0.0, jar = 0.0, jrr = 0.0, ga = 0.0, gr = 0.0;
+    for (int i = 0; i < 5; ++i) {
+      const double da = (ea.res[i] - cur.res[i]) / ha, dr = (er.res[i] - cur.res[i]) / hr;
+      jaa += da * da;
+      jar += da * dr;
+      jrr += dr * dr;
+      ga += da * cur.res[i];
+      gr += dr * cur.res[i];
+    }
+    jaa += 1e-9 * (1.0 + jaa);
+    jrr += 1e-9 * (1.0 + jrr);
+    const double det = jaa * jrr - jar * jar;
+    const double step_a = -(jrr * ga - jar * gr) / det, step_r = -(jaa * gr - jar * ga) / det;
+    a = std::clamp(a + step_a, q.a_lo, q.a_hi);
+    r = std::clamp(r + step_r, q.r_lo, q.r_hi);
+    cur = Evaluate(q, a, r);
+    if (cur.e.score < best.score) best = cur.e;
+  }
+  // a pass is proven by the point found; otherwise find the true minimax J* by (3) a
+  // golden-section search over the steer rate, (4) over the acceleration at that rate, (5) over
+  // the steer rate again in a narrow bracket
+  if (best.score <= 1.0) return best;
+  a = best.accel;
   GoldenSection(
-      q.r_lo, q.r_hi, kRateTol, [&](double r) { return Evaluate(q, a, r); }, best);
-  double r = best.steer_rate;
+      q.r_lo, q.r_hi, kRateTol, [&](double x) { return Evaluate(q, a, x).e; }, best);
+  r = best.steer_rate;
   GoldenSection(
-      q.a_lo, q.a_hi, kAccelTol, [&](double x) { return Evaluate(q, x, r); }, best);
+      q.a_lo, q.a_hi, kAccelTol, [&](double x) { return Evaluate(q, x, r).e; }, best);
   a = best.accel;
   GoldenSection(
       std::max(q.r_lo, best.steer_rate - kRefineBracket),
       std::min(q.r_hi, best.steer_rate + kRefineBracket), kRateTol,
-      [&](double x) { return Evaluate(q, a, x); }, best);
+      [&](double x) { return Evaluate(q, a, x).e; }, best);
   return best;
 }
 

@@ -18,17 +18,22 @@
 // below ~20 m/s^2, because every pair restarts from the planned state.
 //
 // J* is the minimax min_u max_i(e_i(u) / tol_i), so a pair passes (J* <= 1) exactly when some
-// admissible input brings every component within its threshold. Solved per pair by (1) the
-// acceleration in closed form (the minimax of the station and speed mismatches, both linear in
-// a), (2) a golden-section search over the steer rate, (3) a golden-section search over the
-// acceleration at that steer rate, (4) a golden-section search over the steer rate in a narrow
-// bracket; each objective is quasi-convex along its coordinate (the end heading, steer and, over
-// a short pair, the lateral position are monotone in r; the station and speed in a), and the
+// admissible input brings every component within its threshold. Solved per pair in two stages.
+// Fast path: the acceleration in closed form (the minimax of the station and speed mismatches,
+// both linear in a) and the steer rate reaching the planned end steer, then at most four
+// projected Gauss-Newton steps on the weighted residuals (x, y, heading, steer, speed) with a
+// forward-difference Jacobian; on a drivable plan the start is already near the answer and this
+// ends in 0-2 steps. When the best point found has J <= 1 the pair passes (that input exists).
+// Otherwise, to report the true J* of a failing pair, golden-section searches over the steer rate
+// (full admissible range), then the acceleration (full range), then the steer rate again in a
+// narrow bracket; each objective is quasi-convex along its coordinate (the end heading, steer
+// and, over a short pair, the lateral position are monotone in r; station and speed in a) and the
 // coupling between the two is weak (a moves the end heading by ~kappa dt^2 / 2 per m/s^2). The
-// best point seen is kept, so J* is an upper bound of the true minimum, tight to the search
-// tolerances on exactly drivable plans. One model evaluation is exact up to a quartic Taylor
-// expansion of tan(delta_k + r t) (relative error < 1e-6 for |r| dt <= 0.05) and a five-point
-// Gauss-Legendre rule for the position (yaw(t) is then a polynomial of degree 6).
+// best point seen is kept, so the reported J* is an upper bound of the true minimum, tight to the
+// search tolerances. One model evaluation is exact up to a quartic Taylor expansion of
+// tan(delta_k + r t) (relative error < 1e-6 for |r| dt <= 0.05) and a three-point Gauss-Legendre
+// rule for the position (yaw(t) is then a polynomial of degree 6; error < 1e-9 m at 0.1 s).
+// Measured (bench/drivability_bench): ~0.2 us per passing pair, ~11 us per failing pair.
 //
 // Bullet model (BulletRolloutChecker): the same raycast car (vehicles::RolloutBullet) driven by
 // the TrackingController along the whole plan from its first state (steer atan(L kappa_0));

@@ -173,7 +173,7 @@ TEST(Drivability, KinematicRejectsCurvatureJumpFrom0To0_3AndNamesThePair) {
   EXPECT_NEAR(r.t_to, 2.1, 1e-9);
   EXPECT_NEAR(r.worst.heading_rad, 0.075 - 0.00446, 2e-4);
   EXPECT_NEAR(r.worst.steer_rad, std::atan(2.8 * 0.3) - 0.05, 1e-6);
-  EXPECT_NEAR(r.worst.steer_rate, 0.5, 1e-5);
+  EXPECT_NEAR(r.worst.steer_rate, 0.5, 1e-4);
   // every later pair fails too: 0.3 1/m needs more than max_steer_rad (tan(35 deg) / 2.8 =
   // 0.25 1/m), so the car turns 0.25 * 0.5 = 0.125 rad per pair against the plan's 0.15 rad
   EXPECT_EQ(r.failed_pairs, 40 - 20);
