@@ -62,7 +62,7 @@ struct SpeedOptions {
   int time_grid = 16;        // [-] T_e samples of the bracketing pass
   int speed_grid = 4;        // [-] extra v_end samples per T_e (besides the optimum and the ends)
   bool polish = true;        // [-] golden-section + NLopt COBYLA polishing after the grid
-  int max_evaluations = 30;  // [-] NLopt evaluation budget
+  int max_evaluations = 12;  // [-] NLopt evaluation budget
   double active_margin = 0.02;  // [-] normalised slack below which a constraint counts as active
   SpeedLimits limits;
 

@@ -189,7 +189,7 @@ TEST(QuinticSpeed, AlphaTradesTimeAgainstJerk) {
   ASSERT_EQ(fast.status, SpeedStatus::kOk);
   ASSERT_EQ(mid.status, SpeedStatus::kOk);
   ASSERT_EQ(smooth.status, SpeedStatus::kOk);
-  // alpha = 0: the shortest feasible duration to the polish's resolution (COBYLA, 30 evaluations):
+  // alpha = 0: the shortest feasible duration to the polish's resolution (COBYLA, 12 evaluations):
   // no (T, v) on a fine grid is feasible more than 0.05 s earlier
   double t_star = 1e300;
   for (double T = p.t_lo; T <= p.t_hi && t_star > 1e299; T += 0.002) {
