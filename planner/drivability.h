@@ -54,18 +54,22 @@
 namespace turnlab::planner {
 
 struct DrivabilityOptions {
-  std::string model = "kinematic";       // "kinematic" (eq. 17 per pair) or "bullet" (rollout)
-  double pair_dt_s = 0.1;                // [s] spacing of the compared states t_k
-  double position_tol_m = 0.10;          // [m] position error threshold (kinematic)
-  double heading_tol_rad = 0.02;         // [rad] heading error threshold (kinematic)
-  double max_steer_rate_radps = 0.5;     // [rad/s] admissible road-wheel steer rate (kinematic)
-  bool check_steer = true;               // compare the end steer with atan(L kappa_{k+1})
-  double steer_tol_rad = 0.02;           // [rad] steer error threshold (kinematic)
-  bool check_speed = true;               // compare the end speed with the planned speed
-  double speed_tol_mps = 0.10;           // [m/s] speed error threshold (kinematic)
-  bool stop_at_first_failure = false;    // return at the first failing pair (kinematic)
-  double bullet_position_tol_m = 0.30;   // [m] position error threshold (Bullet rollout)
-  double bullet_heading_tol_rad = 0.05;  // [rad] heading error threshold (Bullet rollout)
+  std::string model = "kinematic";     // "kinematic" (eq. 17 per pair) or "bullet" (rollout)
+  double pair_dt_s = 0.1;              // [s] spacing of the compared states t_k
+  double position_tol_m = 0.10;        // [m] position error threshold (kinematic)
+  double heading_tol_rad = 0.02;       // [rad] heading error threshold (kinematic)
+  double max_steer_rate_radps = 0.5;   // [rad/s] admissible road-wheel steer rate (kinematic)
+  bool check_steer = true;             // compare the end steer with atan(L kappa_{k+1})
+  double steer_tol_rad = 0.02;         // [rad] steer error threshold (kinematic)
+  bool check_speed = true;             // compare the end speed with the planned speed
+  double speed_tol_mps = 0.10;         // [m/s] speed error threshold (kinematic)
+  bool stop_at_first_failure = false;  // return at the first failing pair (kinematic)
+  // [m] position error threshold of the Bullet rollout: the TTC check's box inflation (0.2 m,
+  // DESIGN.md step 9), so the executed car stays within the margin the collision check assumed
+  double bullet_position_tol_m = 0.20;
+  // [rad] heading error threshold of the Bullet rollout: 0.2 m swing of the front bumper, 3.8 m
+  // ahead of the rear axle
+  double bullet_heading_tol_rad = 0.05;
 
   template <class V>
   void VisitFields(V&& v) {

@@ -280,6 +280,32 @@ TEST(Drivability, FeasibleSteerRateAtTheLimitPassesAndJustBeyondFails) {
   EXPECT_NEAR(r.worst.steer_rad, 0.03, 1e-6);
 }
 
+TEST(Drivability, PlanWithRampThenHoldSteeringPasses) {
+  // the actuator's natural steering (ramp at 0.5 rad/s to a target 0.02 rad away, reached after
+  // 0.04 s, then held) is not a constant rate over the pair: the solver must find a nearby
+  // constant-rate input (Gauss-Newton path); the residual is a small heading and steer error
+  VehicleParams vp;
+  vp.max_steer_rate_radps = 0.5;
+  VehicleState s;
+  s.speed = 6.0;
+  Trajectory plan;
+  plan.points.push_back({0.0, 0.0, s.position, s.yaw, 0.0, s.speed, 0.0, 0.0});
+  double station = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const double target = 0.02 * (k < 20 ? k + 1 : 40 - k);
+    const VehicleState n = vehicles::StepKinematicBicycle(s, {0.5, target}, vp, kDt);
+    station += s.speed * kDt + 0.5 * 0.5 * kDt * kDt;
+    plan.points.push_back(
+        {n.t, station, n.position, n.yaw, std::tan(n.steer) / vp.wheelbase_m, n.speed, 0.5, 0.0});
+    s = n;
+  }
+  const DrivabilityReport r = CheckDrivability(plan, vp);
+  EXPECT_TRUE(r.passed) << r.message;
+  EXPECT_LT(r.worst_heading_error_rad, 0.005);
+  EXPECT_LT(r.worst_position_error_m, 0.01);
+  EXPECT_LT(r.worst.score, 0.5);
+}
+
 TEST(Drivability, StopAtFirstFailureChecksNoFurtherPairs) {
   DrivabilityOptions o;
   o.stop_at_first_failure = true;
@@ -325,6 +351,24 @@ TEST(Drivability, BulletPassesGentleArcOfRadius15At5Mps) {
   EXPECT_EQ(r.model, "bullet");
   EXPECT_EQ(r.pairs_checked, 60);
   EXPECT_LT(r.worst_position_error_m, 0.15);
+}
+
+TEST(Drivability, BulletFlagsArcOfRadius10At9MpsWhereTheCarDriftsBeyondTheMargin) {
+  // 8.1 m/s^2 of lateral acceleration: within the tyres' ~1 g, but the car slips and lags, and
+  // its position error (~0.27 m by the end of 6 s) exceeds the 0.2 m margin of the TTC boxes;
+  // the kinematic check passes it
+  const Trajectory plan = LeftArc(10.0, 9.0, 6.0);
+  EXPECT_TRUE(CheckDrivability(plan, VehicleParams{}).passed);
+  DrivabilityOptions o;
+  o.model = "bullet";
+  const DrivabilityReport r = CheckDrivability(plan, VehicleParams{}, o);
+  std::printf("Bullet, R 10 m at 9 m/s: %s\n", r.message.c_str());
+  EXPECT_FALSE(r.passed);
+  EXPECT_GT(r.worst_position_error_m, 0.2);
+  EXPECT_LT(r.worst_position_error_m, 1.0);
+  EXPECT_NE(r.message.find("position error"), std::string::npos) << r.message;
+  // a gentler speed on the same arc (5 m/s, 2.5 m/s^2) passes
+  EXPECT_TRUE(CheckDrivability(LeftArc(10.0, 5.0, 6.0), VehicleParams{}, o).passed);
 }
 
 TEST(Drivability, BulletFlagsArcOfRadius10At11MpsBeyondTyreFriction) {
