@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "common/angles.h"
+#include "planner/bezier_path.h"
+#include "planner/quintic_speed.h"
 #include "vehicles/kinematic_bicycle.h"
 
 namespace turnlab::planner {
@@ -304,6 +306,34 @@ TEST(Drivability, PlanWithRampThenHoldSteeringPasses) {
   EXPECT_LT(r.worst_heading_error_rad, 0.005);
   EXPECT_LT(r.worst_position_error_m, 0.01);
   EXPECT_LT(r.worst.score, 0.5);
+}
+
+TEST(Drivability, PlannerLikeLeftTurnPassesAndTheSameTurnFiveTimesFasterFails) {
+  // a Bezier approach (planner/bezier_path) to P_c and a quintic speed profile
+  // (planner/quintic_speed) sampled at 0.1 s, as the ICMP planner builds them
+  BezierPathRequest req;
+  req.start = {0.0, 0.0};
+  req.start_heading = 0.0;
+  req.conflict_point = {14.0, 7.0};
+  req.destination = {17.0, 18.0};
+  req.exit_heading = kPi / 2.0;
+  req.initial_curvature = 0.0;
+  const BezierPathResult path = PlanBezierPath(req);
+  ASSERT_EQ(path.status, PathStatus::kOk) << path.message;
+  auto plan_in = [&](double duration, double v0, double v_end) {
+    SpeedPlan sp;
+    sp.Append(FitQuintic(v0, 0.0, path.conflict_station, duration, v_end));
+    return SampleTrajectory(sp, path.path, 0.0, kDt);
+  };
+  const DrivabilityReport ok = CheckDrivability(plan_in(4.0, 5.0, 4.0), VehicleParams{});
+  std::printf("planner-like turn: %s\n", ok.message.c_str());
+  EXPECT_TRUE(ok.passed) << ok.message;
+  // five times the speed: the steering must change five times faster along the same path
+  // (about 1 rad/s where the base plan needs 0.2 rad/s)
+  const DrivabilityReport fast = CheckDrivability(plan_in(0.8, 25.0, 20.0), VehicleParams{});
+  std::printf("the same turn, 5x faster: %s\n", fast.message.c_str());
+  EXPECT_FALSE(fast.passed);
+  EXPECT_GT(fast.worst.steer_rad, 0.02);
 }
 
 TEST(Drivability, StopAtFirstFailureChecksNoFurtherPairs) {
