@@ -77,7 +77,8 @@ void BM_QuinticCheck(benchmark::State& state) {
 }
 BENCHMARK(BM_QuinticCheck);
 
-// Arg 0: grid only; 1: grid + golden section + COBYLA (the default).
+// Arg 0: grid + golden section; 1: grid + golden section + COBYLA where a bound is active (the
+// default).
 void BM_QuinticSolve(benchmark::State& state) {
   SpeedOptions o;
   o.polish = state.range(0) != 0;

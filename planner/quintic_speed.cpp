@@ -595,7 +595,7 @@ SpeedResult SolveSpeed(const SpeedProblem& p, const SpeedNormalisation& norm,
   // 1-D refinement: golden section in T between the grid neighbours along v = clamp(v*(T)),
   // infeasible points counting as +inf; only a feasible, cheaper point replaces the grid optimum
   bool hit_infeasible = false;  // the 1-D search met the feasibility boundary
-  if (o.polish && times.size() > 1) {
+  if (times.size() > 1) {
     const double dt = times[1] - times[0];
     const auto v_of = [&](double T) {
       return std::clamp(JerkOptimalEndSpeed(p.v0, p.a0, p.length, T), p.v_end_min, p.v_end_max);

@@ -61,7 +61,7 @@ struct SpeedOptions {
   double alpha = 0.5;        // [-] weight of the jerk term (16.a)
   int time_grid = 16;        // [-] T_e samples of the bracketing pass
   int speed_grid = 4;        // [-] extra v_end samples per T_e (besides the optimum and the ends)
-  bool polish = true;        // [-] golden-section + NLopt COBYLA polishing after the grid
+  bool polish = true;        // [-] NLopt COBYLA polishing after the grid and golden section
   int max_evaluations = 12;  // [-] NLopt evaluation budget
   double active_margin = 0.02;  // [-] normalised slack below which a constraint counts as active
   SpeedLimits limits;
@@ -72,7 +72,7 @@ struct SpeedOptions {
     v(FieldInfo{"time_grid", "", "T_e samples of the bracketing pass", Range::AtLeast(2)},
       time_grid);
     v(FieldInfo{"speed_grid", "", "extra v_end samples per T_e", Range::AtLeast(0)}, speed_grid);
-    v(FieldInfo{"polish", "", "polish the grid optimum with NLopt"}, polish);
+    v(FieldInfo{"polish", "", "polish the 1-D optimum with NLopt COBYLA"}, polish);
     v(FieldInfo{"max_evaluations", "", "NLopt evaluation budget", Range::AtLeast(1)},
       max_evaluations);
     v(FieldInfo{"active_margin", "", "normalised slack below which a constraint is active",
@@ -198,7 +198,7 @@ struct SpeedResult {
   double jerk_integral = 0.0;  // [m^2/s^5]
   double cost = 0.0;           // [-] (16.a)
   SpeedCheck check;            // re-check of `profile`
-  bool polished = false;       // NLopt improved on the grid optimum
+  bool polished = false;       // the golden section or COBYLA improved on the grid optimum
   int checks = 0;              // constraint checks done
   int evaluations = 0;         // NLopt evaluations
   std::string message;
