@@ -672,8 +672,29 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
   const Vec2 hd = Heading(req.exit_heading);
   const double beta_min = o.min_handle_fraction * exit_chord;
   const ExitSolver exit_solver(p.pc, p.u, scan.at_end, req.destination, hd, beta_min, q5);
-  const double alpha = MinimiseScalar([&](double a) { return exit_solver.Solve(a).energy; },
-                                      beta_min, exit_chord, 10, 24);
+  // the handle alpha: the one whose energy-minimising exit asks for the least curvature rate
+  // (steering rate per unit speed). The arrival heading points at D, so the exit is an S-bend;
+  // minimising the energy alone lets it unwind within a metre of P_c, which no steering can
+  // follow at a crossing speed.
+  auto curvature_rate = [&](double a) {
+    const ExitCandidate c = exit_solver.Solve(a);
+    if (c.curve.control.empty()) return std::numeric_limits<double>::infinity();
+    constexpr int kN = 60;
+    double worst = 0.0, k_prev = c.curve.Curvature(0.0);
+    Vec2 p_prev = c.curve.Evaluate(0.0);
+    for (int i = 1; i <= kN; ++i) {
+      const double tau = static_cast<double>(i) / kN;
+      const Vec2 p_i = c.curve.Evaluate(tau);
+      const double k_i = c.curve.Curvature(tau);
+      const double ds = Distance(p_i, p_prev);
+      if (ds > 1e-9) worst = std::max(worst, std::abs(k_i - k_prev) / ds);
+      k_prev = k_i;
+      p_prev = p_i;
+    }
+    return worst;
+  };
+  const double alpha =
+      MinimiseScalar(curvature_rate, std::max(beta_min, 0.1 * exit_chord), exit_chord, 10, 24);
   const ExitCandidate ex = exit_solver.Solve(alpha);
   if (ex.curve.control.empty()) {
     res.status = PathStatus::kInfeasible;

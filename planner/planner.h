@@ -52,7 +52,8 @@ struct PlanResult {
   int cooperating_vehicle = 0;         // id of the vehicle predicted to yield (0: none)
   std::vector<int> predicted_preempt;  // ids predicted to go first
   std::vector<CandidateRecord> candidates;
-  double solve_time_ms = 0.0;  // [ms] wall time of this cycle (filled by the caller)
+  bool rolling_mismatch = false;  // the cooperating vehicle did not react as predicted
+  double solve_time_ms = 0.0;     // [ms] wall time of this cycle (filled by the caller)
   std::string message;
 };
 

@@ -8,6 +8,7 @@
 
 #include "common/fields.h"
 #include "planner/gap_acceptance.h"
+#include "planner/icmp_planner.h"
 #include "vehicles/vehicle_params.h"
 #include "world/intersection.h"
 #include "world/traffic.h"
@@ -32,12 +33,14 @@ struct EgoSpec {
 };
 
 struct PlannerSpec {
-  std::string name = "gap";  // which planner runs the ego
+  std::string name = "icmp";  // which planner runs the ego
+  planner::IcmpOptions icmp;
   planner::GapAcceptanceOptions gap;
 
   template <class V>
   void VisitFields(V&& v) {
-    v(FieldInfo{"name", "", "planner that drives the ego", Range::Any(), {"gap"}}, name);
+    v(FieldInfo{"name", "", "planner that drives the ego", Range::Any(), {"icmp", "gap"}}, name);
+    v.Section("icmp", "intended cooperative motion planner (paper section 3)", icmp);
     v.Section("gap", "gap-acceptance baseline", gap);
   }
 };

@@ -29,12 +29,18 @@ std::string_view ToString(RunStatus s) {
   return "error";
 }
 
-std::vector<std::string> PlannerNames() { return {"gap"}; }
+std::vector<std::string> PlannerNames() { return {"icmp", "gap"}; }
 
 std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Scenario& scenario,
                                               const world::Intersection& intersection) {
   if (name == "gap") {
     return std::make_unique<planner::GapAcceptancePlanner>(intersection, scenario.planner.gap);
+  }
+  if (name == "icmp") {
+    const planner::IcmpOptions& o = scenario.planner.icmp;
+    return std::make_unique<planner::IcmpPlanner>(
+        intersection, scenario.ego.vehicle, scenario.ego.controller, o,
+        o.conflict_model == "gmm" ? planner::DefaultConflictModels() : planner::ConflictModels{});
   }
   std::string known;
   for (const auto& n : PlannerNames()) known += " " + n;

@@ -18,6 +18,7 @@ Scenario MediumFlow() {
   s.seed = 3;
   s.duration_s = 60.0;
   s.traffic.flow_rate_vph = 900.0;
+  s.planner.name = "gap";
   return s;
 }
 
@@ -85,6 +86,7 @@ class FailingPlanner final : public planner::Planner {
 TEST(Simulation, RunFailingMidwayKeepsWhatItRecorded) {
   Scenario s;
   s.name = "failing";
+  s.planner.name = "gap";
   const RunLog log = RunScenario(
       s, [](const world::Intersection& x) { return std::make_unique<FailingPlanner>(x); });
   EXPECT_EQ(log.status, RunStatus::kError);
