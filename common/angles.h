@@ -13,7 +13,8 @@ constexpr double RadToDeg(double rad) { return rad * 180.0 / kPi; }
 
 /// The angle equivalent to `a` in (-pi, pi].
 inline double WrapAngle(double a) {
-  a = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
+  if (a > -kPi && a <= kPi) return a;  // the common case, without a division
+  a = std::remainder(a, 2.0 * kPi);    // in [-pi, pi]
   return a <= -kPi ? a + 2.0 * kPi : a;
 }
 

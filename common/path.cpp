@@ -88,10 +88,14 @@ double Path::CurvatureAt(double s) const { return At(s).curvature; }
 PathProjection Path::Project(const Vec2& p, double s_min, double s_max) const {
   PathProjection best;
   double best_d2 = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
+  if (points_.size() < 2) return best;
+  // only the segments overlapping [s_min, s_max]
+  const std::size_t first = s_min <= points_.front().s ? 0 : SegmentIndex(s_min);
+  for (std::size_t i = first; i + 1 < points_.size(); ++i) {
     const PathPoint& a = points_[i];
     const PathPoint& b = points_[i + 1];
-    if (b.s < s_min || a.s > s_max) continue;
+    if (a.s > s_max) break;
+    if (b.s < s_min) continue;
     const Vec2 ab = b.position - a.position;
     const double len2 = SquaredNorm(ab);
     const double u = len2 > 0.0 ? std::clamp(Dot(p - a.position, ab) / len2, 0.0, 1.0) : 0.0;
