@@ -1,0 +1,102 @@
+// The ICMP planning cycle on snapshots recorded from the shipped scenarios (issue #3): up to 5
+// cooperation candidates and 8 conflict points each, one core. Targets: median <= 1 ms,
+// 99th percentile <= 5 ms per cycle (the paper's budget is 100 ms at 10 Hz).
+//
+//   taskset -c 1 ./build/bench/planner_bench
+//
+// Snapshots: every planning cycle of each shipped scenario (default, low_flow, dense_platoon)
+// run with the ICMP planner, plus the default scenario at 1400 veh/h for the high-flow group.
+// Each benchmark iteration replays all of them in order through one planner per scenario (the
+// planner keeps memory across cycles), timing every cycle; counters report the percentiles.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "planner/icmp_planner.h"
+#include "sim/scenario_loader.h"
+#include "sim/simulation.h"
+
+namespace {
+
+using turnlab::planner::PlanningSnapshot;
+
+struct Recorded {
+  turnlab::sim::Scenario scenario;
+  std::vector<PlanningSnapshot> snapshots;
+};
+
+// Records the snapshots a run hands its planner.
+class RecordingPlanner final : public turnlab::planner::Planner {
+ public:
+  RecordingPlanner(std::unique_ptr<turnlab::planner::Planner> inner,
+                   std::vector<PlanningSnapshot>& out)
+      : inner_(std::move(inner)), out_(out) {}
+  std::string_view name() const override { return inner_->name(); }
+  turnlab::planner::PlanResult Plan(const PlanningSnapshot& s) override {
+    out_.push_back(s);
+    return inner_->Plan(s);
+  }
+
+ private:
+  std::unique_ptr<turnlab::planner::Planner> inner_;
+  std::vector<PlanningSnapshot>& out_;
+};
+
+const std::vector<Recorded>& Snapshots() {
+  static const std::vector<Recorded> recorded = [] {
+    std::vector<Recorded> all;
+    for (const char* name : {"default", "low_flow", "dense_platoon", "default@1400"}) {
+      const std::string file = std::string(name).substr(0, std::string(name).find('@'));
+      Recorded r;
+      r.scenario = turnlab::sim::LoadScenarioFile(std::string(TURNLAB_SOURCE_DIR) +
+                                                  "/assets/scenarios/" + file + ".yaml");
+      r.scenario.planner.name = "icmp";
+      if (std::string(name).find('@') != std::string::npos) r.scenario.traffic.flow_rate_vph = 1400;
+      turnlab::sim::RunScenario(r.scenario, [&](const turnlab::world::Intersection& x) {
+        return std::make_unique<RecordingPlanner>(
+            turnlab::sim::MakePlanner("icmp", r.scenario, x), r.snapshots);
+      });
+      all.push_back(std::move(r));
+    }
+    return all;
+  }();
+  return recorded;
+}
+
+void BM_IcmpPlanningCycle(benchmark::State& state) {
+  const auto& recorded = Snapshots();
+  std::vector<double> times_ms;
+  std::size_t vehicles = 0, cycles = 0;
+  for (auto _ : state) {
+    for (const Recorded& r : recorded) {
+      const turnlab::world::Intersection x = turnlab::sim::MakeIntersection(r.scenario);
+      auto planner = turnlab::sim::MakePlanner("icmp", r.scenario, x);
+      for (const PlanningSnapshot& s : r.snapshots) {
+        const auto t0 = std::chrono::steady_clock::now();
+        auto plan = planner->Plan(s);
+        const auto t1 = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(plan.trajectory.points.data());
+        times_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        vehicles += s.vehicles.size();
+        ++cycles;
+      }
+    }
+  }
+  std::sort(times_ms.begin(), times_ms.end());
+  auto pct = [&](double p) {
+    return times_ms[std::min(times_ms.size() - 1, static_cast<std::size_t>(p * times_ms.size()))];
+  };
+  state.counters["cycles"] = static_cast<double>(times_ms.size());
+  state.counters["median_ms"] = pct(0.5);
+  state.counters["p99_ms"] = pct(0.99);
+  state.counters["max_ms"] = times_ms.back();
+  state.counters["vehicles_per_snapshot"] = static_cast<double>(vehicles) / cycles;
+}
+BENCHMARK(BM_IcmpPlanningCycle)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
