@@ -7,6 +7,8 @@
 #include <string>
 
 #include "app/cli.h"
+#include "app/run_scene.h"
+#include "common/atomic_file.h"
 #include "sim/embedded_scenarios.h"
 #include "sim/outputs.h"
 #include "sim/scenario_loader.h"
@@ -21,6 +23,7 @@ struct RunFlags {
   std::optional<int> seed;
   std::optional<double> duration;
   std::string out;
+  RenderFlags render;  // --video, --frames, --camera, --size, --fps
 };
 
 // Applies command-line overrides to a loaded scenario; bad values are bad input.
@@ -39,9 +42,19 @@ void ApplyOverrides(sim::Scenario& s, const RunFlags& f) {
   }
 }
 
-int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out) {
+// Simulates `scenario`, writes its outputs (scene.json first, for rendering) into `out`, and
+// renders them from the folder when `render` asks for a video or frames.
+int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out,
+                const RenderFlags& render = {}) {
+  if (render.wanted()) {  // bad render flags are bad input before anything is simulated
+    ParseFps(render.fps);
+    ParseRenderOptions(render, scenario.intersection);
+  }
   const sim::RunLog log = sim::RunScenario(scenario);
-  const auto files = sim::WriteRunOutputs(log, out);
+  std::filesystem::create_directories(out);
+  WriteFileAtomic(out / "scene.json", SceneJson(scenario));
+  auto files = sim::WriteRunOutputs(log, out);
+  files.insert(files.begin(), out / "scene.json");
   const sim::TimingStats timing = sim::PlannerTiming(log);
   std::printf("%s: %s (%s) with planner %s, seed %d, %.1f s simulated\n", scenario.name.c_str(),
               std::string(sim::ToString(log.status)).c_str(), log.message.c_str(),
@@ -52,7 +65,14 @@ int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out)
   std::printf("  outputs in %s:", out.string().c_str());
   for (const auto& f : files) std::printf(" %s", f.filename().string().c_str());
   std::printf("\n");
-  return log.status == sim::RunStatus::kError ? kExitRunError : kExitOk;
+  const int code = log.status == sim::RunStatus::kError ? kExitRunError : kExitOk;
+  if (!render.wanted()) return code;
+  if (log.ego.empty()) {
+    std::fprintf(stderr, "error: nothing to render: the run recorded no ego state\n");
+    return kExitRunError;
+  }
+  std::fflush(stdout);
+  return std::max(code, RenderRunFolder(out, render));
 }
 
 }  // namespace
@@ -67,6 +87,7 @@ void AddRunCommands(CLI::App& app, Action& action) {
   run->add_option("--duration", flags->duration, "Simulated seconds before a timeout")
       ->check(CLI::Range(1.0, 3600.0));
   run->add_option("--out", flags->out, "Output folder (default out/<scenario name>)");
+  AddRenderFlags(*run, flags->render);
   run->callback([&action, flags] {
     action = [flags] {
       sim::Scenario scenario = sim::LoadScenarioFile(flags->scenario);
@@ -74,7 +95,7 @@ void AddRunCommands(CLI::App& app, Action& action) {
       const std::filesystem::path out = flags->out.empty()
                                             ? std::filesystem::path("out") / scenario.name
                                             : std::filesystem::path(flags->out);
-      return RunAndWrite(scenario, out);
+      return RunAndWrite(scenario, out, flags->render);
     };
   });
 
@@ -100,9 +121,13 @@ void AddRunCommands(CLI::App& app, Action& action) {
   demo->callback([&action, demo_out] {
     action = [demo_out] {
       const sim::Scenario scenario = sim::LoadEmbeddedScenario("default");
-      const int code = RunAndWrite(scenario, *demo_out);
-      std::printf("demo outputs: %s/summary.json, tracks.csv, ego.csv, drivers.csv, plans.jsonl\n",
-                  demo_out->c_str());
+      RenderFlags video;  // bird's-eye, 1280x720, 30 frames/s
+      video.video = (std::filesystem::path(*demo_out) / "video.mp4").string();
+      const int code = RunAndWrite(scenario, *demo_out, video);
+      std::printf(
+          "demo outputs: %s/summary.json, tracks.csv, ego.csv, drivers.csv, plans.jsonl, "
+          "scene.json, video.mp4\n",
+          demo_out->c_str());
       return code;
     };
   });
@@ -115,6 +140,8 @@ void AddRunCommands(CLI::App& app, Action& action) {
       return kExitOk;
     };
   });
+
+  AddRenderCommands(app, action);  // render RUN_DIR (app/render_commands.cpp)
 }
 
 }  // namespace turnlab::app

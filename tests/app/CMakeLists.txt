@@ -2,3 +2,7 @@
 turnlab_add_test(app_cli_test SOURCES cli_test.cpp LIBS turnlab_common nlohmann_json::nlohmann_json)
 add_dependencies(app_cli_test turnlab)
 target_compile_definitions(app_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")
+
+turnlab_add_test(app_render_cli_test SOURCES render_cli_test.cpp LIBS turnlab_common)
+add_dependencies(app_render_cli_test turnlab)
+target_compile_definitions(app_render_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")

@@ -1,0 +1,185 @@
+// `turnlab run --video`, `turnlab render RUN_DIR`, run as a user would: the MP4 ffprobe sees,
+// live and from-logs frames identical, bad flags and malformed run folders exit 2.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result Shell(const std::string& cmd) {
+  Result r;
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+Result Cli(const std::string& args) { return Shell(std::string(TURNLAB_CLI) + " " + args); }
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+const std::string kScenario = std::string(TURNLAB_SOURCE_DIR) + "/assets/scenarios/default.yaml";
+
+// One short run shared by the tests: 3 s of the default scenario (times out), rendered live at
+// 320x180, 10 frames/s, to an MP4 and PNG frames.
+class RenderCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / "turnlab_render_cli";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    live_ = Cli("run " + kScenario + " --duration 3 --out " + (dir_ / "run").string() +
+                " --video " + (dir_ / "live.mp4").string() + " --frames " +
+                (dir_ / "live_frames").string() + " --size 320x180 --fps 10");
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static fs::path dir_;
+  static Result live_;
+};
+fs::path RenderCli::dir_;
+Result RenderCli::live_;
+
+TEST_F(RenderCli, RunWithVideoGivesH264Yuv420pOfTheRequestedSizeAndFrameCount) {
+  ASSERT_EQ(live_.exit_code, 0) << live_.output;
+  const Result probe = Shell(
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,pix_fmt,width,height,nb_read_frames -of default=nw=1 " +
+      (dir_ / "live.mp4").string());
+  ASSERT_EQ(probe.exit_code, 0) << probe.output;
+  EXPECT_NE(probe.output.find("codec_name=h264"), std::string::npos) << probe.output;
+  EXPECT_NE(probe.output.find("pix_fmt=yuv420p"), std::string::npos) << probe.output;
+  EXPECT_NE(probe.output.find("width=320"), std::string::npos) << probe.output;
+  EXPECT_NE(probe.output.find("height=180"), std::string::npos) << probe.output;
+  const auto at = probe.output.find("nb_read_frames=");
+  ASSERT_NE(at, std::string::npos) << probe.output;
+  const int frames = std::stoi(probe.output.substr(at + 15));
+  // 3 s at 10 frames/s: frames at t = 0, 0.1, ..., 3.0
+  EXPECT_NEAR(frames, 30, 1) << probe.output;
+}
+
+TEST_F(RenderCli, RenderFromLogsGivesTheSameFramesAsLive) {
+  ASSERT_EQ(live_.exit_code, 0) << live_.output;
+  const Result r = Cli("render " + (dir_ / "run").string() + " --frames " +
+                       (dir_ / "logs_frames").string() + " --size 320x180 --fps 10");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<fs::path> live;
+  for (const auto& e : fs::directory_iterator(dir_ / "live_frames")) live.push_back(e.path());
+  ASSERT_GE(live.size(), 29u);
+  int compared = 0;
+  for (const fs::path& p : live) {
+    const fs::path other = dir_ / "logs_frames" / p.filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_EQ(Slurp(p), Slurp(other)) << p.filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, static_cast<int>(live.size()));
+  // the frames differ over time (the ego moves): a constant picture would pass the check above
+  EXPECT_NE(Slurp(dir_ / "live_frames" / "frame_000000.png"),
+            Slurp(dir_ / "live_frames" / "frame_000020.png"));
+}
+
+TEST_F(RenderCli, ChaseCameraRendersFromLogs) {
+  ASSERT_EQ(live_.exit_code, 0) << live_.output;
+  const Result r = Cli("render " + (dir_ / "run").string() + " --camera chase --frames " +
+                       (dir_ / "chase").string() + " --size 320x180 --fps 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "chase" / "frame_000006.png"));  // t = 0, 0.5, ..., 3.0
+  EXPECT_FALSE(fs::exists(dir_ / "chase" / "frame_000007.png"));
+}
+
+TEST_F(RenderCli, BadRenderFlagsExitTwoNamingTheFlag) {
+  ASSERT_EQ(live_.exit_code, 0) << live_.output;
+  const std::string run = (dir_ / "run").string();
+  const std::string video = " --video " + (dir_ / "bad.mp4").string();
+  struct Case {
+    std::string args, flag;
+  };
+  const Case cases[] = {
+      {"render " + run + video + " --size 320x181", "--size"},
+      {"render " + run + video + " --size 320", "--size"},
+      {"render " + run + video + " --size axb", "--size"},
+      {"render " + run + video + " --fps 0", "--fps"},
+      {"render " + run + video + " --fps fast", "--fps"},
+      {"render " + run + video + " --camera drone", "--camera"},
+      {"run " + kScenario + " --duration 1 --out " + (dir_ / "bad_run").string() + video +
+           " --camera drone",
+       "--camera"},
+      {"render " + run, "--video"},
+  };
+  for (const Case& c : cases) {
+    const Result r = Cli(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.flag), std::string::npos) << c.args << "\n" << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "bad.mp4"));
+  EXPECT_FALSE(fs::exists(dir_ / "bad_run"));  // flags are checked before simulating
+}
+
+TEST_F(RenderCli, MalformedEgoCsvExitsTwoNamingFileAndLine) {
+  ASSERT_EQ(live_.exit_code, 0) << live_.output;
+  const fs::path bad = dir_ / "bad_ego";
+  fs::create_directories(bad);
+  for (const auto& e : fs::directory_iterator(dir_ / "run")) {
+    if (e.is_regular_file()) fs::copy_file(e.path(), bad / e.path().filename());
+  }
+  // line 4 (the third data row): y is not a number
+  std::string text = Slurp(bad / "ego.csv");
+  std::size_t pos = 0;
+  for (int k = 0; k < 3; ++k) pos = text.find('\n', pos) + 1;
+  const std::size_t c1 = text.find(',', pos), c2 = text.find(',', c1 + 1),
+                    c3 = text.find(',', c2 + 1);
+  text.replace(c2 + 1, c3 - c2 - 1, "abc");
+  std::ofstream(bad / "ego.csv", std::ios::binary) << text;
+  const Result r = Cli("render " + bad.string() + " --frames " + (dir_ / "never").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("ego.csv:4: column y: \"abc\""), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
+
+  // a row with a field missing
+  text = Slurp(dir_ / "run" / "ego.csv");
+  pos = text.find('\n') + 1;  // line 2
+  text.erase(pos, text.find(',', pos) + 1 - pos);
+  std::ofstream(bad / "ego.csv", std::ios::binary) << text;
+  const Result r2 = Cli("render " + bad.string() + " --frames " + (dir_ / "never").string());
+  EXPECT_EQ(r2.exit_code, 2) << r2.output;
+  EXPECT_NE(r2.output.find("ego.csv:2: expected"), std::string::npos) << r2.output;
+}
+
+TEST_F(RenderCli, MissingFfmpegKeepsTheFramesAndExitsOne) {
+  ASSERT_EQ(live_.exit_code, 0) << live_.output;
+  const fs::path out = dir_ / "noffmpeg";
+  const Result r = Shell("PATH=/nonexistent " + std::string(TURNLAB_CLI) + " run " + kScenario +
+                         " --duration 1 --out " + out.string() + " --video " +
+                         (out / "v.mp4").string() + " --size 320x180 --fps 10");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("ffmpeg not found"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));  // the run's logs are written
+  EXPECT_FALSE(fs::exists(out / "v.mp4"));
+  EXPECT_TRUE(fs::exists(out / "v_frames" / "frame_000010.png"));  // t = 0 .. 1 s
+}
+
+}  // namespace
