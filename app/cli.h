@@ -25,5 +25,6 @@ using Action = std::function<int()>;
 
 /// run, validate, demo, scenario-reference (app/run_commands.cpp).
 void AddRunCommands(CLI::App& app, Action& action);
+void AddDataCommands(CLI::App& app, Action& action);
 
 }  // namespace turnlab::app

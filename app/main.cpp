@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Show help for every subcommand");
   Action action;
   AddRunCommands(app, action);
+  AddDataCommands(app, action);
 
   try {
     app.parse(argc, argv);
