@@ -96,3 +96,5 @@ BENCHMARK(BM_Rollout10s)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace turnlab::vehicles
+
+BENCHMARK_MAIN();
