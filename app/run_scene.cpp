@@ -533,6 +533,7 @@ render::FrameScene ToFrameScene(const RunRecord& run, double t) {
     std::string msg = sc.planner + ": " + plan->message;
     if (msg.size() > 56) msg = msg.substr(0, 53) + "...";
     f.hud.lines.push_back(msg);
+    f.hud.lines.push_back("amber cooperating · green yielding · red preempting");
   }
   return f;
 }
@@ -583,6 +584,14 @@ render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
     throw BadInput("--camera " + flags.camera + ": expected birdseye or chase");
   }
   o.camera.mode = flags.camera;
+  {
+    render::VideoOptions v;
+    v.preset = flags.preset;
+    if (!ValidateFields(v).empty()) {
+      throw BadInput("--preset " + flags.preset +
+                     ": expected one of ultrafast superfast veryfast faster fast medium slow");
+    }
+  }
   // bird's-eye framing: the box, the ego's approach and the oncoming lanes before the turn
   const double a = 0.5 * params.median_width_m +
                    std::max(params.approach_lanes, params.exit_lanes) * params.lane_width_m;
@@ -620,6 +629,7 @@ int RenderRunFolder(const fs::path& dir, const RenderFlags& flags) {
   eo.frames_dir = flags.frames;
   eo.video_path = flags.video;
   eo.video.fps = fps;
+  eo.video.preset = flags.preset;
   const auto t0 = std::chrono::steady_clock::now();
   const render::ExportResult result = render::ExportFrames(renderer, frames, eo);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

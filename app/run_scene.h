@@ -106,6 +106,7 @@ struct RenderFlags {
   std::string camera = "birdseye";  // --camera
   std::string size = "1280x720";    // --size WxH
   std::string fps = "30";           // --fps
+  std::string preset = "veryfast";  // --preset (libx264)
   bool benchmark = false;           // --benchmark (render only)
 
   bool wanted() const { return !video.empty() || !frames.empty(); }

@@ -125,6 +125,7 @@ TEST_F(RenderCli, BadRenderFlagsExitTwoNamingTheFlag) {
       {"render " + run + video + " --fps 0", "--fps"},
       {"render " + run + video + " --fps fast", "--fps"},
       {"render " + run + video + " --camera drone", "--camera"},
+      {"render " + run + video + " --preset turbo", "--preset"},
       {"run " + kScenario + " --duration 1 --out " + (dir_ / "bad_run").string() + video +
            " --camera drone",
        "--camera"},
