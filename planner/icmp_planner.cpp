@@ -284,9 +284,12 @@ struct IcmpPlanner::Impl {
 
   // Tries to pass before vehicle `j` (index into snap.vehicles, -1: no candidate) with the
   // vehicles in `obstacles` going first and `later` after the ego.
+  // With `clearing`, the ego is already inside a conflict zone and must get out: no order or
+  // TTC constraints, only a drivable motion to D (DESIGN.md step 11).
   Attempt Try(const PlanningSnapshot& snap, double ego_nominal_s, double a0, int j,
               const std::vector<int>& obstacles, const std::vector<int>& later,
-              const std::vector<bool>& cleared, const OncomingObservation* preceding_of_j) {
+              const std::vector<bool>& cleared, const OncomingObservation* preceding_of_j,
+              bool clearing = false) {
     Attempt out;
     const auto& lanes = x.oncoming_lanes();
     const int j_id = j >= 0 ? snap.vehicles[j].id : 0;
@@ -419,6 +422,16 @@ struct IcmpPlanner::Impl {
         if (again.status != SpeedStatus::kOk) break;
         s.r = std::move(again);
       }
+      // a later vehicle in another lane arrives before the ego has left it: arrive earlier
+      for (int repair = 0; repair < 2; ++repair) {
+        const double early = LaterLateness(snap, s.r, o, j, later, cleared);
+        if (early <= 0.0) break;
+        o.problem.t_hi = std::min(o.problem.t_hi, s.r.t_e - early - 0.1);
+        if (!(o.problem.t_lo < o.problem.t_hi)) break;
+        SpeedResult again = SolveSpeed(o.problem, norm, opt.speed);
+        if (again.status != SpeedStatus::kOk) break;
+        s.r = std::move(again);
+      }
       SpeedPlan plan;
       plan.Append(s.r.profile);
       const double exit_len = x.exit_line_s() > 0 ? o.path.path.length() - lp : 0.0;
@@ -435,9 +448,10 @@ struct IcmpPlanner::Impl {
         traj.points.pop_back();
       }
       // s-t constraints at the lanes' stations
-      std::string why = CheckOrder(snap, pred, traj, o.lanes, obstacles, later, j, cleared);
+      std::string why =
+          clearing ? "" : CheckOrder(snap, pred, traj, o.lanes, obstacles, later, j, cleared);
       if (why.empty()) why = CheckDrivable(traj);
-      if (why.empty()) why = CheckTtc(snap, pred, traj);
+      if (why.empty() && !clearing) why = CheckTtc(snap, pred, traj);
       if (!why.empty()) {
         if (first_reason.empty()) first_reason = why;
         continue;
@@ -516,6 +530,26 @@ struct IcmpPlanner::Impl {
       late = std::max(late, t_clear + opt.t_pet_min_s - hi);
     }
     return late;
+  }
+
+  // how much earlier [s] the ego must be at P_c so that it has left the lane of every later
+  // vehicle (other lanes than j's) t_PET before that vehicle arrives at its free speed. The time
+  // to leave a lane after P_c is estimated at the end speed (the exit only accelerates).
+  template <class Option>
+  double LaterLateness(const PlanningSnapshot& snap, const SpeedResult& r, const Option& o, int j,
+                       const std::vector<int>& later, const std::vector<bool>& cleared) const {
+    double early = 0.0;
+    const int j_lane = j >= 0 ? snap.vehicles[j].lane : -1;
+    const double lp = o.path.conflict_s;
+    for (const int wi : later) {
+      const OncomingObservation& w = snap.vehicles[wi];
+      const LaneCrossing& c = o.lanes[w.lane];
+      if (w.lane == j_lane || !c.crosses || cleared[w.lane]) continue;
+      const double t_arrive = std::max(c.lane_in - w.s, 0.0) / std::max(w.state.speed, 0.1);
+      const double t_out = r.t_e + std::max(c.ego_out - lp, 0.0) / std::max(r.v_end, 0.5);
+      early = std::max(early, t_out + opt.t_pet_min_s - t_arrive);
+    }
+    return early;
   }
 
   // obstacles clear each lane t_PET before the ego enters it; j and the later vehicles arrive
@@ -752,35 +786,90 @@ struct IcmpPlanner::Impl {
       }
     }
 
+    // no new plan, but the previous GO still checks out against what is seen now: keep it
+    // (plans converge instead of flickering between GO and YIELD; step 11 re-plans on mismatch)
+    if (!chosen.feasible && last_go && last_coop != 0 && !mismatch && !last_plan.empty() &&
+        Distance(last_plan.At(snap.t).position, snap.ego.position) < opt.replan_error_m) {
+      int j = -1;
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        if (snap.vehicles[candidates[c]].id == last_coop) j = candidates[c];
+      }
+      if (j >= 0) {
+        std::vector<int> obstacles, later;
+        for (const int i : relevant) {
+          if (i == j) continue;
+          (committed[i] || arrival[i] < arrival[j] ? obstacles : later).push_back(i);
+        }
+        const TrafficPrediction pred = PredictTraffic(
+            snap, x, opt.prediction_idm, last_coop, opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
+        Trajectory rest = last_plan;
+        rest.points.erase(
+            std::remove_if(rest.points.begin(), rest.points.end(),
+                           [&](const TrajectoryPoint& p) { return p.t < snap.t - 1e-9; }),
+            rest.points.end());
+        const auto crossings = Sweep(rest.path, rest.points.empty() ? 0.0 : rest.points[0].s);
+        if (rest.points.size() > 2 &&
+            CheckOrder(snap, pred, rest, crossings, obstacles, later, j, cleared).empty() &&
+            CheckTtc(snap, pred, rest).empty()) {
+          chosen.feasible = true;
+          chosen.trajectory = std::move(rest);
+          chosen.pc = last_pc;
+          chosen.t_clear_j = last_clear_j;
+          chosen_index = j;
+          tried.clear();
+          for (const int i : candidates) {
+            if (i == j) break;
+            tried.push_back(i);
+          }
+          result.message = "keep the previous plan: it still checks out";
+        }
+      }
+    }
+
     if (chosen.feasible) {
       result.decision = PlanDecision::kGo;
       result.trajectory = chosen.trajectory;
       result.cooperating_vehicle = chosen_index >= 0 ? snap.vehicles[chosen_index].id : 0;
       for (const int i : tried) result.predicted_preempt.push_back(snap.vehicles[i].id);
-      result.message = chosen_index >= 0
-                           ? "go before vehicle " + std::to_string(result.cooperating_vehicle)
-                           : "go: no cooperation candidate";
+      if (result.message.empty()) {
+        result.message = chosen_index >= 0
+                             ? "go before vehicle " + std::to_string(result.cooperating_vehicle)
+                             : "go: no cooperation candidate";
+      }
       if (!last_go || last_coop != result.cooperating_vehicle) go_time = snap.t;
       last_go = true;
       last_coop = result.cooperating_vehicle;
       last_pc = chosen.pc;
       has_last_pc = chosen_index >= 0;
       last_clear_j = chosen.t_clear_j;
-    } else if (in_zone && last_go && !last_plan.empty()) {
-      // inside a lane the ego continues and clears (step 11)
-      result.decision = PlanDecision::kGo;
-      result.trajectory = last_plan;
-      result.cooperating_vehicle = last_coop;
-      result.message = "inside a conflict zone without a new feasible plan: continue and clear";
     } else {
+      // no feasible GO: stop before the first conflict zone if the ego still can; inside a lane
+      // (or too close to stop short of it) the ego continues and clears (step 11)
       bool stop_ok = false;
-      result.decision = PlanDecision::kYield;
-      result.trajectory = StopPlan(snap, a0, stop_ok);
-      for (const int i : tried) result.predicted_preempt.push_back(snap.vehicles[i].id);
-      result.message = stop_ok ? "yield: no feasible candidate" : "yield: emergency stop";
-      last_go = false;
-      last_coop = 0;
-      has_last_pc = false;
+      Trajectory stop = StopPlan(snap, a0, stop_ok);
+      Attempt clear;
+      if (in_zone || !stop_ok) {
+        clear = Try(snap, ego_s, a0, -1, {}, {}, cleared, nullptr, /*clearing=*/true);
+        if (!clear.feasible && last_go && !last_plan.empty()) {
+          clear.feasible = true;
+          clear.trajectory = last_plan;
+        }
+      }
+      if (clear.feasible) {
+        result.decision = PlanDecision::kGo;
+        result.trajectory = std::move(clear.trajectory);
+        result.cooperating_vehicle = last_coop;
+        result.message = in_zone ? "inside a conflict zone: continue and clear"
+                                 : "too close to stop before the conflict zone: continue and clear";
+      } else {
+        result.decision = PlanDecision::kYield;
+        result.trajectory = std::move(stop);
+        for (const int i : tried) result.predicted_preempt.push_back(snap.vehicles[i].id);
+        result.message = stop_ok ? "yield: no feasible candidate" : "yield: emergency stop";
+        last_go = false;
+        last_coop = 0;
+        has_last_pc = false;
+      }
     }
     if (mismatch) result.message += " (rolling-safety mismatch)";
     result.rolling_mismatch = mismatch;
