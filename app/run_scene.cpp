@@ -597,8 +597,8 @@ render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
                    std::max(params.approach_lanes, params.exit_lanes) * params.lane_width_m;
   const double stop = a + params.crosswalk_width_m + params.stop_line_gap_m;
   o.camera.center_x = -0.35 * stop;
-  o.camera.center_y = -0.25 * stop;
-  o.camera.half_extent = 2.2 * stop;
+  o.camera.center_y = -0.05 * stop;
+  o.camera.half_extent = 2.6 * stop;
   return o;
 }
 
