@@ -591,7 +591,7 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
       return qp.Solve({p.p0, p.p0 + p.h0 * mu, p.p0 + n0 * (k * mu * mu), p.pc, p.pc}, &zz);
     };
     if (qp.ok()) {
-      const double mu = MinimiseScalar(reduced, handle_min, 2.0 * chord);
+      const double mu = MinimiseScalar(reduced, handle_min, 2.0 * chord, 12, 24);
       const double j = reduced(mu);
       if (std::isfinite(j) && zz.allFinite()) z = {mu, zz(0), zz(1)};
     }
@@ -679,22 +679,22 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
   auto curvature_rate = [&](double a) {
     const ExitCandidate c = exit_solver.Solve(a);
     if (c.curve.control.empty()) return std::numeric_limits<double>::infinity();
-    constexpr int kN = 60;
-    double worst = 0.0, k_prev = c.curve.Curvature(0.0);
-    Vec2 p_prev = c.curve.Evaluate(0.0);
-    for (int i = 1; i <= kN; ++i) {
+    // |dkappa/ds| by differences of kappa over the arc length |B'| dtau
+    const BezierCurve d1 = c.curve.Derivative(1), d2 = c.curve.Derivative(2);
+    constexpr int kN = 20;
+    double worst = 0.0, k_prev = 0.0;
+    for (int i = 0; i <= kN; ++i) {
       const double tau = static_cast<double>(i) / kN;
-      const Vec2 p_i = c.curve.Evaluate(tau);
-      const double k_i = c.curve.Curvature(tau);
-      const double ds = Distance(p_i, p_prev);
-      if (ds > 1e-9) worst = std::max(worst, std::abs(k_i - k_prev) / ds);
-      k_prev = k_i;
-      p_prev = p_i;
+      const Vec2 v = d1.Evaluate(tau);
+      const double speed = Norm(v);
+      const double k = speed > 1e-12 ? Cross(v, d2.Evaluate(tau)) / (speed * speed * speed) : 0.0;
+      if (i > 0 && speed > 1e-12) worst = std::max(worst, std::abs(k - k_prev) / (speed / kN));
+      k_prev = k;
     }
     return worst;
   };
   const double alpha =
-      MinimiseScalar(curvature_rate, std::max(beta_min, 0.1 * exit_chord), exit_chord, 10, 24);
+      MinimiseScalar(curvature_rate, std::max(beta_min, 0.1 * exit_chord), exit_chord, 6, 12);
   const ExitCandidate ex = exit_solver.Solve(alpha);
   if (ex.curve.control.empty()) {
     res.status = PathStatus::kInfeasible;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -181,6 +182,8 @@ struct IcmpPlanner::Impl {
     bool ok = false;
     std::string reason;
   };
+  // paths and their lane crossings of this cycle, by conflict point [cm]
+  std::map<std::pair<long, long>, std::pair<BuiltPath, std::vector<LaneCrossing>>> path_cache;
   BuiltPath BuildPath(const VehicleState& ego, double ego_nominal_s, const Vec2& pc) const {
     BuiltPath b;
     const Path& nominal = x.nominal_path();
@@ -317,6 +320,34 @@ struct IcmpPlanner::Impl {
               pcs.end());
     out.points = pcs;
 
+    // a cheap necessary condition before any path: the obstacles in lanes crossed up to j's
+    // must have cleared (nominal zones, less a slack for the path's own) before T_p of the
+    // latest conflict point
+    if (j >= 0 && !pcs.empty()) {
+      const OncomingObservation& v = snap.vehicles[j];
+      double t_p_max = 0.0;
+      for (const Vec2& pc : pcs) {
+        const double d = std::max(lanes[v.lane].StationOf(pc) - v.s, 1e-3);
+        t_p_max = std::max(
+            t_p_max, CooperationTimeRange(d, std::max(v.state.speed, 0.0),
+                                          opt.threshold_h_mps2 + opt.planning_margin_mps2, kInf));
+      }
+      double t_f_min = 0.0;
+      for (const int oi : obstacles) {
+        const OncomingObservation& ob = snap.vehicles[oi];
+        if (ob.lane > v.lane || cleared[ob.lane]) continue;
+        const world::OncomingLane& l = lanes[ob.lane];
+        t_f_min = std::max(t_f_min, pred.TimeAtStation(oi, l.zone_out_s + ob.box.length) - snap.t +
+                                        opt.t_pet_min_s - 0.5);
+      }
+      if (t_f_min >= std::min(t_p_max, opt.t_max_s)) {
+        out.t_p = t_p_max;
+        out.t_f = t_f_min;
+        out.reason = "T_f " + Fmt(t_f_min) + " s >= T_p " + Fmt(t_p_max) + " s";
+        return out;
+      }
+    }
+
     // path, stations and speed problem per conflict point
     struct Option {
       BuiltPath path;
@@ -331,12 +362,22 @@ struct IcmpPlanner::Impl {
     const SpeedLimits& lim = opt.speed.limits;
     for (std::size_t k = 0; k < pcs.size(); ++k) {
       Option& o = options[k];
-      o.path = BuildPath(snap.ego, ego_nominal_s, pcs[k]);
+      // paths depend only on the ego and P_c: candidates of one cycle share them
+      const std::pair<long, long> key{std::lround(pcs[k].x * 100.0), std::lround(pcs[k].y * 100.0)};
+      auto cached = path_cache.find(key);
+      if (cached == path_cache.end()) {
+        BuiltPath built = BuildPath(snap.ego, ego_nominal_s, pcs[k]);
+        std::vector<LaneCrossing> crossings;
+        if (built.ok) crossings = Sweep(built.path, 0.0);
+        cached =
+            path_cache.emplace(key, std::make_pair(std::move(built), std::move(crossings))).first;
+      }
+      o.path = cached->second.first;
       if (!o.path.ok) {
         o.reason = o.path.reason;
         continue;
       }
-      o.lanes = Sweep(o.path.path, 0.0);
+      o.lanes = cached->second.second;
       const double lp = o.path.conflict_s;
       // T_f: obstacles' rear clears their zone + t_PET before the ego enters their lane
       double t_f = 0.0;
@@ -672,6 +713,7 @@ struct IcmpPlanner::Impl {
 
   PlanResult Plan(const PlanningSnapshot& snap) {
     PlanResult result;
+    path_cache.clear();
     const Path& nominal = x.nominal_path();
     const double s_lo = last_s < 0.0 ? -1e300 : last_s - 5.0;
     const double s_hi = last_s < 0.0 ? 1e300 : last_s + 20.0;

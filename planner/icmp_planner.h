@@ -52,8 +52,19 @@ struct IcmpOptions {
   double exit_join_m = 10.0;      // the path joins the exit lane this far past the exit line [m]
   double mismatch_grace_s = 1.5;  // rolling safety starts this long after GO [s]
   double replan_error_m = 0.5;    // a_0 from the previous plan while the tracking error is below
-  SpeedOptions speed;
-  BezierPathOptions path;
+  // the COBYLA polish adds nothing measurable over the golden-section refinement here (see
+  // docs/performance.md), so the loop leaves it off
+  SpeedOptions speed = [] {
+    SpeedOptions o;
+    o.polish = false;
+    o.time_grid = 12;
+    return o;
+  }();
+  BezierPathOptions path = [] {
+    BezierPathOptions o;
+    o.max_evaluations = 120;  // the curvature-bound branch: a conflict point that needs more
+    return o;                 // is not worth the cycle's budget
+  }();
   // eq. 17 with the checker's steer and speed comparisons (a pair restarts from the planned
   // state, so position and heading alone miss steer-rate and traction excesses); the loop only
   // needs to know whether a plan passes, so it stops at the first failing pair
