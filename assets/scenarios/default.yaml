@@ -40,7 +40,7 @@ ego:
   speed_mps: 8.0                 # [m/s] initial speed
 
 planner:
-  name: gap              # gap-acceptance baseline
+  name: icmp             # the intended cooperative motion planner (--planner gap: the baseline)
   gap:
     critical_gap_s: 4.5  # [s] HCM critical gap for a permitted left turn
 

@@ -14,4 +14,4 @@ ego:
   speed_mps: 8.0                 # [m/s] initial speed
 
 planner:
-  name: gap              # gap-acceptance baseline (critical gap 4.5 s)
+  name: icmp             # the intended cooperative motion planner (--planner gap: the baseline)

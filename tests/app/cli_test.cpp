@@ -132,7 +132,7 @@ TEST_F(CliTest, RunWritesOutputsAndSameSeedGivesIdenticalTracks) {
   const auto summary = nlohmann::json::parse(Slurp(dir_ / "a" / "summary.json"));
   EXPECT_EQ(summary["scenario"], "default");
   EXPECT_EQ(summary["seed"], 5);
-  EXPECT_EQ(summary["planner"]["name"], "gap");
+  EXPECT_EQ(summary["planner"]["name"], "icmp");
   EXPECT_TRUE(summary["status"] == "completed" || summary["status"] == "timeout");
   EXPECT_TRUE(summary.contains("duration_s"));
   EXPECT_TRUE(summary["ego"].contains("travel_time_s"));

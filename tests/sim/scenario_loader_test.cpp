@@ -64,14 +64,14 @@ TEST(ShippedScenarios, DefaultIsTheMediumFlowLeftTurn) {
   EXPECT_TRUE(s.traffic.vehicles.empty());
   EXPECT_EQ(s.ego.distance_to_stop_line_m, 25.0);
   EXPECT_EQ(s.ego.speed_mps, 8.0);
-  EXPECT_EQ(s.planner.name, "gap");
+  EXPECT_EQ(s.planner.name, "icmp");
 }
 
 TEST(ShippedScenarios, LowFlowHas400VehiclesPerHour) {
   const Scenario s = LoadScenarioFile("assets/scenarios/low_flow.yaml");
   EXPECT_TRUE(s.Validate().empty());
   EXPECT_EQ(s.traffic.flow_rate_vph, 400.0);
-  EXPECT_EQ(s.planner.name, "gap");
+  EXPECT_EQ(s.planner.name, "icmp");
 }
 
 TEST(ShippedScenarios, DensePlatoonListsItsVehiclesWithoutFlow) {
