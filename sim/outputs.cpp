@@ -135,6 +135,12 @@ std::string PlansJsonl(const RunLog& log) {
     j["decision"] = std::string(planner::ToString(r.decision));
     j["cooperating_vehicle"] = r.cooperating_vehicle;
     j["predicted_preempt"] = r.predicted_preempt;
+    // the predicted reaction of every vehicle the cycle counted on or gave way to
+    Json reactions = Json::object();
+    if (r.cooperating_vehicle != 0) reactions[std::to_string(r.cooperating_vehicle)] = "yield";
+    for (const int id : r.predicted_preempt) reactions[std::to_string(id)] = "preempt";
+    j["predicted_reactions"] = reactions;
+    j["rolling_mismatch"] = r.rolling_mismatch;
     j["solve_time_ms"] = r.solve_time_ms;
     j["message"] = r.message;
     Json candidates = Json::array();
