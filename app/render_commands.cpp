@@ -15,6 +15,10 @@ void AddRenderFlags(CLI::App& cmd, RenderFlags& flags) {
   cmd.add_option("--size", flags.size, "Video size WIDTHxHEIGHT (even numbers)")
       ->capture_default_str();
   cmd.add_option("--fps", flags.fps, "Video frames per second (1 to 240)")->capture_default_str();
+  cmd.add_option("--msaa", flags.msaa,
+                 "Anti-aliasing samples: 1 smooths edges in the bird's-eye view, 4 everything "
+                 "(~5x slower on llvmpipe)")
+      ->capture_default_str();
   cmd.add_option("--preset", flags.preset, "libx264 preset (ultrafast encodes ~3x faster)")
       ->capture_default_str();
 }

@@ -584,6 +584,10 @@ render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
     throw BadInput("--camera " + flags.camera + ": expected birdseye or chase");
   }
   o.camera.mode = flags.camera;
+  if (flags.msaa != 1 && flags.msaa != 2 && flags.msaa != 4 && flags.msaa != 8) {
+    throw BadInput("--msaa " + std::to_string(flags.msaa) + ": expected 1, 2, 4 or 8 samples");
+  }
+  o.msaa_samples = flags.msaa;
   {
     render::VideoOptions v;
     v.preset = flags.preset;

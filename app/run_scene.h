@@ -107,6 +107,7 @@ struct RenderFlags {
   std::string size = "1280x720";    // --size WxH
   std::string fps = "30";           // --fps
   std::string preset = "veryfast";  // --preset (libx264)
+  int msaa = 1;                     // --msaa samples (1: edge fringes only, 4: full 4x MSAA)
   bool benchmark = false;           // --benchmark (render only)
 
   bool wanted() const { return !video.empty() || !frames.empty(); }

@@ -126,6 +126,7 @@ TEST_F(RenderCli, BadRenderFlagsExitTwoNamingTheFlag) {
       {"render " + run + video + " --fps fast", "--fps"},
       {"render " + run + video + " --camera drone", "--camera"},
       {"render " + run + video + " --preset turbo", "--preset"},
+      {"render " + run + video + " --msaa 3", "--msaa"},
       {"run " + kScenario + " --duration 1 --out " + (dir_ / "bad_run").string() + video +
            " --camera drone",
        "--camera"},
