@@ -1,6 +1,7 @@
 // `turnlab run --video`, `turnlab render RUN_DIR`, run as a user would: the MP4 ffprobe sees,
 // live and from-logs frames identical, bad flags and malformed run folders exit 2.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 #include <array>
@@ -49,7 +50,8 @@ const std::string kScenario = std::string(TURNLAB_SOURCE_DIR) + "/assets/scenari
 class RenderCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "turnlab_render_cli";
+    // one folder per process: CTest runs the tests of this suite in parallel processes
+    dir_ = fs::temp_directory_path() / ("turnlab_render_cli_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     live_ = Cli("run " + kScenario + " --duration 3 --out " + (dir_ / "run").string() +

@@ -1,6 +1,7 @@
 #include "planner/gmm.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/LU>
 
@@ -75,7 +76,9 @@ std::vector<int> MatchComponents(const GaussianMixture& truth, const GaussianMix
 }
 
 std::filesystem::path TempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "turnlab_gmm_test";
+  // one folder per process: CTest runs these tests in parallel processes
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("turnlab_gmm_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   return dir / name;
 }

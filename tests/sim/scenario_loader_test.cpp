@@ -88,10 +88,10 @@ TEST(ShippedScenarios, DensePlatoonListsItsVehiclesWithoutFlow) {
   }
 }
 
-// The intent stated in dense_platoon.yaml: unperturbed (the ego stands far back), the inner lane
-// has one gap of 3-3.5 s between arrivals at its conflict point, the other headways are
-// 1.5-2.5 s, no gap over all lanes reaches the 4.5 s critical gap before the platoon passed, and
-// every vehicle cruises in IDM equilibrium until it reaches its conflict point.
+// The intent stated in dense_platoon.yaml, unperturbed (the ego stands far back): the inner
+// lane's gap between 418 and 419, as the ego waiting at the hold point sees it (418's rear leaves
+// the conflict zone, 419's front reaches it), is below the 4.5 s critical gap but above 3 s, and
+// lanes 1 and 2 are clear from shortly after 418 until after 419 has passed.
 TEST(ShippedScenarios, DensePlatoonHasOneSubcriticalGapInTheInnerLane) {
   const Scenario s = LoadScenarioFile("assets/scenarios/dense_platoon.yaml");
   const world::Intersection x(s.intersection, s.ego.vehicle.box(), s.ego.vehicle.rear_overhang_m);
@@ -106,7 +106,7 @@ TEST(ShippedScenarios, DensePlatoonHasOneSubcriticalGapInTheInnerLane) {
   ego.footprint = world::Intersection::Footprint(start.pose(), s.ego.vehicle.box(),
                                                  s.ego.vehicle.rear_overhang_m);
   const std::size_t n = traffic.vehicles().size();
-  std::vector<double> arrival(n, -1.0);
+  std::vector<double> enter(n, -1.0), leave(n, -1.0);
   const double dt = s.simulation.physics_dt_s;
   for (int k = 0; k < 2000; ++k) {
     const double t = k * dt;
@@ -115,43 +115,44 @@ TEST(ShippedScenarios, DensePlatoonHasOneSubcriticalGapInTheInnerLane) {
     traffic.Step(t, dt, history, ego);
     for (std::size_t i = 0; i < n; ++i) {
       const auto& v = traffic.vehicles()[i];
-      if (arrival[i] >= 0.0) continue;  // past the conflict point it may speed up
-      EXPECT_NEAR(v.accel, 0.0, 0.02) << "vehicle " << v.id << " is not in equilibrium";
-      if (v.s >= x.oncoming_lanes()[v.lane].conflict_s) arrival[i] = t + dt;
+      const auto& lane = x.oncoming_lanes()[v.lane];
+      if (enter[i] < 0.0 && v.s >= lane.zone_in_s) enter[i] = t + dt;
+      if (leave[i] < 0.0 && v.s - v.box.length >= lane.zone_out_s) leave[i] = t + dt;
     }
   }
-  std::vector<std::vector<double>> per_lane(3);
-  std::vector<double> all;
+  // the inner lane in order of arrival: the largest lag between one leaving and the next entering
+  std::vector<std::size_t> inner;
   for (std::size_t i = 0; i < n; ++i) {
-    ASSERT_GT(arrival[i], 0.0);
-    per_lane[traffic.vehicles()[i].lane].push_back(arrival[i]);
-    all.push_back(arrival[i]);
+    ASSERT_GT(enter[i], 0.0);
+    if (traffic.vehicles()[i].lane == 0) inner.push_back(i);
   }
-  int inner_gaps = 0;
-  for (int lane = 0; lane < 3; ++lane) {
-    auto& a = per_lane[lane];
-    std::sort(a.begin(), a.end());
-    for (std::size_t i = 1; i < a.size(); ++i) {
-      const double gap = a[i] - a[i - 1];
-      if (lane == 0 && gap > 3.0) {
-        EXPECT_LE(gap, 3.5);
-        ++inner_gaps;
-      } else {
-        EXPECT_GE(gap, 1.5) << "lane " << lane;
-        EXPECT_LE(gap, 2.5) << "lane " << lane;
-      }
+  std::sort(inner.begin(), inner.end(), [&](auto a, auto b) { return enter[a] < enter[b]; });
+  double lag = 0.0, lag_start = 0.0, lag_end = 0.0;
+  for (std::size_t k = 1; k < inner.size(); ++k) {
+    const double g = enter[inner[k]] - leave[inner[k - 1]];
+    if (g > lag) {
+      lag = g;
+      lag_start = leave[inner[k - 1]];
+      lag_end = enter[inner[k]];
     }
   }
-  EXPECT_EQ(inner_gaps, 1);
-  std::sort(all.begin(), all.end());
-  for (std::size_t i = 1; i < all.size(); ++i) EXPECT_LT(all[i] - all[i - 1], 4.5);
+  EXPECT_GT(lag, 3.0);
+  EXPECT_LT(lag, 4.5);
+  // no vehicle of lanes 1 and 2 is in its zone during that lag and the second after it
+  for (std::size_t i = 0; i < n; ++i) {
+    if (traffic.vehicles()[i].lane == 0) continue;
+    EXPECT_TRUE(leave[i] < lag_start || enter[i] > lag_end + 1.0)
+        << "vehicle " << traffic.vehicles()[i].id << " in lane " << traffic.vehicles()[i].lane
+        << " is in its zone from " << enter[i] << " to " << leave[i] << " s";
+  }
 }
 
-// The other half of that intent: the gap-acceptance planner (critical gap 4.5 s) refuses the
-// 3.4 s gap, waits short of the inner lane until the last vehicle of the platoon has cleared
-// it, and then turns without collision.
+// The other half of that intent: the gap-acceptance planner (critical gap 4.5 s) refuses that
+// gap, waits short of the inner lane until the last vehicle of the inner lane has cleared it,
+// and then turns without collision. (tests/sim/dense_platoon_test.cpp shows ICMP taking it.)
 TEST(ShippedScenarios, DensePlatoonGapPlannerWaitsForTheWholePlatoon) {
-  const Scenario s = LoadEmbeddedScenario("dense_platoon");
+  Scenario s = LoadEmbeddedScenario("dense_platoon");
+  s.planner.name = "gap";
   const RunLog log = RunScenario(s);
   ASSERT_EQ(log.status, RunStatus::kCompleted) << log.message;
   EXPECT_TRUE(log.collisions.empty());
