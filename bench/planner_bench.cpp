@@ -7,11 +7,12 @@
 // Snapshots: every planning cycle of each shipped scenario (default, low_flow, dense_platoon)
 // run with the ICMP planner, plus the default scenario at 1400 veh/h for the high-flow group.
 // Each benchmark iteration replays all of them in order through one planner per scenario (the
-// planner keeps memory across cycles), timing every cycle; counters report the percentiles.
+// planner keeps memory across cycles), timing every cycle in thread CPU time; counters report
+// the percentiles.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -56,14 +57,21 @@ const std::vector<Recorded>& Snapshots() {
       r.scenario.planner.name = "icmp";
       if (std::string(name).find('@') != std::string::npos) r.scenario.traffic.flow_rate_vph = 1400;
       turnlab::sim::RunScenario(r.scenario, [&](const turnlab::world::Intersection& x) {
-        return std::make_unique<RecordingPlanner>(
-            turnlab::sim::MakePlanner("icmp", r.scenario, x), r.snapshots);
+        return std::make_unique<RecordingPlanner>(turnlab::sim::MakePlanner("icmp", r.scenario, x),
+                                                  r.snapshots);
       });
       all.push_back(std::move(r));
     }
     return all;
   }();
   return recorded;
+}
+
+// CPU time of this thread [ms]: the cost on one core, whatever else the machine runs
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 void BM_IcmpPlanningCycle(benchmark::State& state) {
@@ -75,11 +83,11 @@ void BM_IcmpPlanningCycle(benchmark::State& state) {
       const turnlab::world::Intersection x = turnlab::sim::MakeIntersection(r.scenario);
       auto planner = turnlab::sim::MakePlanner("icmp", r.scenario, x);
       for (const PlanningSnapshot& s : r.snapshots) {
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = ThreadCpuMs();
         auto plan = planner->Plan(s);
-        const auto t1 = std::chrono::steady_clock::now();
+        const double t1 = ThreadCpuMs();
         benchmark::DoNotOptimize(plan.trajectory.points.data());
-        times_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        times_ms.push_back(t1 - t0);
         vehicles += s.vehicles.size();
         ++cycles;
       }

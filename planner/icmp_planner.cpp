@@ -141,8 +141,13 @@ struct IcmpPlanner::Impl {
     const auto& lanes = x.oncoming_lanes();
     const double w = x.params().lane_width_m;
     std::vector<LaneCrossing> out(lanes.size());
+    const double reach = vehicle.length_m + 1.0;
     for (double s = s_from; s <= path.length(); s += kSweepStep) {
       const PathPoint p = path.At(s);
+      if (p.position.y < -x.box_half() - reach || p.position.y > x.box_half() + reach ||
+          p.position.x > x.box_half() + reach || p.position.x < -x.box_half() - reach) {
+        continue;
+      }
       const Extent e =
           FootprintExtent({p.position, p.heading}, vehicle.box(), vehicle.rear_overhang_m);
       if (e.y_hi < -x.box_half() || e.y_lo > x.box_half()) continue;
@@ -323,6 +328,7 @@ struct IcmpPlanner::Impl {
     // a cheap necessary condition before any path: the obstacles in lanes crossed up to j's
     // must have cleared (nominal zones, less a slack for the path's own) before T_p of the
     // latest conflict point
+    double t_f_min = 0.0;  // lower bound of T_f over this candidate's conflict points
     if (j >= 0 && !pcs.empty()) {
       const OncomingObservation& v = snap.vehicles[j];
       double t_p_max = 0.0;
@@ -332,7 +338,6 @@ struct IcmpPlanner::Impl {
             t_p_max, CooperationTimeRange(d, std::max(v.state.speed, 0.0),
                                           opt.threshold_h_mps2 + opt.planning_margin_mps2, kInf));
       }
-      double t_f_min = 0.0;
       for (const int oi : obstacles) {
         const OncomingObservation& ob = snap.vehicles[oi];
         if (ob.lane > v.lane || cleared[ob.lane]) continue;
@@ -362,6 +367,17 @@ struct IcmpPlanner::Impl {
     const SpeedLimits& lim = opt.speed.limits;
     for (std::size_t k = 0; k < pcs.size(); ++k) {
       Option& o = options[k];
+      // the same necessary condition per conflict point, before its path is built
+      if (j >= 0) {
+        const OncomingObservation& v = snap.vehicles[j];
+        const double d = std::max(lanes[v.lane].StationOf(pcs[k]) - v.s, 1e-3);
+        o.t_p = CooperationTimeRange(d, std::max(v.state.speed, 0.0),
+                                     opt.threshold_h_mps2 + opt.planning_margin_mps2, kInf);
+        if (t_f_min >= std::min(o.t_p, opt.t_max_s)) {
+          o.reason = "T_f " + Fmt(t_f_min) + " s >= T_p " + Fmt(o.t_p) + " s";
+          continue;
+        }
+      }
       // paths depend only on the ego and P_c: candidates of one cycle share them
       const std::pair<long, long> key{std::lround(pcs[k].x * 100.0), std::lround(pcs[k].y * 100.0)};
       auto cached = path_cache.find(key);
