@@ -657,10 +657,10 @@ struct IcmpPlanner::Impl {
     if (snap.vehicles.empty()) return "";
     std::vector<VehicleBox> boxes;
     for (const auto& v : snap.vehicles) boxes.push_back(v.box);
-    TtcOptions t;
-    t.horizon_s = opt.ttc_horizon_s;
-    t.inflate_m = opt.ttc_inflate_m;
-    t.stop_below_s = opt.ttc_min_s;
+    TtcOptions ttc;
+    ttc.horizon_s = opt.ttc_horizon_s;
+    ttc.inflate_m = opt.ttc_inflate_m;
+    ttc.stop_below_s = opt.ttc_min_s;
     // only up to D: the plan's stretch beyond the exit line is not part of the crossing
     Trajectory to_d = traj;
     const double d_time = TimeAt(traj, traj.path.length() - kExitExtension);
@@ -673,7 +673,7 @@ struct IcmpPlanner::Impl {
             states[i] = pred.StateAt(x, static_cast<int>(i), t);
           }
         },
-        t);
+        ttc);
     if (m.ttc < opt.ttc_min_s) {
       return "TTC " + Fmt(m.ttc) + " s to vehicle " +
              std::to_string(m.vehicle >= 0 ? snap.vehicles[m.vehicle].id : -1) + " at " +
