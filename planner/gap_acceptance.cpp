@@ -38,7 +38,7 @@ PlanResult GapAcceptancePlanner::Plan(const PlanningSnapshot& snapshot) {
   const double v = std::max(snapshot.ego.speed, 0.0);
   const double hold = intersection_.hold_s(options_.hold_margin_m);
   const PathSpeedLimits limits{options_.approach_speed_mps, options_.max_lateral_accel_mps2,
-                           options_.accel_mps2, options_.decel_mps2};
+                               options_.accel_mps2, options_.decel_mps2};
   PathSpeedLimits turn_limits = limits;
   turn_limits.max_speed = std::min(options_.approach_speed_mps, options_.turn_speed_mps);
 
