@@ -680,14 +680,16 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
     const ExitCandidate c = exit_solver.Solve(a);
     if (c.curve.control.empty()) return std::numeric_limits<double>::infinity();
     // |dkappa/ds| by differences of kappa over the arc length |B'| dtau
-    const BezierCurve d1 = c.curve.Derivative(1), d2 = c.curve.Derivative(2);
+    const std::vector<Vec2> d1 = c.curve.Derivative(1).PowerCoefficients();
+    const std::vector<Vec2> d2 = c.curve.Derivative(2).PowerCoefficients();
     constexpr int kN = 20;
     double worst = 0.0, k_prev = 0.0;
     for (int i = 0; i <= kN; ++i) {
       const double tau = static_cast<double>(i) / kN;
-      const Vec2 v = d1.Evaluate(tau);
+      const Vec2 v = EvaluatePower(d1, tau);
       const double speed = Norm(v);
-      const double k = speed > 1e-12 ? Cross(v, d2.Evaluate(tau)) / (speed * speed * speed) : 0.0;
+      const double k =
+          speed > 1e-12 ? Cross(v, EvaluatePower(d2, tau)) / (speed * speed * speed) : 0.0;
       if (i > 0 && speed > 1e-12) worst = std::max(worst, std::abs(k - k_prev) / (speed / kN));
       k_prev = k;
     }

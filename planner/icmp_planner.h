@@ -60,10 +60,13 @@ struct IcmpOptions {
     o.time_grid = 12;
     return o;
   }();
+  // the curvature-bound (NLopt) branch of the path is the cycle's largest cost: a coarser
+  // constraint grid (every path is re-checked on the fine grid anyway) and a small budget
   BezierPathOptions path = [] {
     BezierPathOptions o;
-    o.max_evaluations = 120;  // the curvature-bound branch: a conflict point that needs more
-    return o;                 // is not worth the cycle's budget
+    o.max_evaluations = 10;
+    o.constraint_samples = 16;
+    return o;
   }();
   // eq. 17 with the checker's steer and speed comparisons (a pair restarts from the planned
   // state, so position and heading alone miss steer-rate and traction excesses); the loop only

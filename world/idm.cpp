@@ -7,7 +7,8 @@ namespace turnlab::world {
 
 double IdmAcceleration(double v, double v0, double gap, double leader_speed, const IdmParams& p) {
   // free-road term: a [1 - (v / v0)^delta]
-  const double free = 1.0 - std::pow(std::max(v, 0.0) / v0, p.exponent);
+  const double r = std::max(v, 0.0) / v0;
+  const double free = 1.0 - (p.exponent == 4.0 ? (r * r) * (r * r) : std::pow(r, p.exponent));
   double interaction = 0.0;
   if (gap != kNoLeader) {
     if (gap <= 0.0) return -p.max_decel_mps2;
