@@ -301,7 +301,7 @@ struct IcmpPlanner::Impl {
     Attempt out;
     const auto& lanes = x.oncoming_lanes();
     const int j_id = j >= 0 ? snap.vehicles[j].id : 0;
-    const TrafficPrediction pred = PredictTraffic(snap, x, opt.prediction_idm, j_id,
+    const TrafficPrediction pred = PredictTraffic(snap, opt.prediction_idm, j_id,
                                                   opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
     // conflict points
     std::vector<Vec2> pcs;
@@ -662,9 +662,13 @@ struct IcmpPlanner::Impl {
     ttc.inflate_m = opt.ttc_inflate_m;
     ttc.stop_below_s = opt.ttc_min_s;
     // only up to D: the plan's stretch beyond the exit line is not part of the crossing
-    Trajectory to_d = traj;
+    // the samples up to D only (MinTtcAlong reads the samples, not the path)
     const double d_time = TimeAt(traj, traj.path.length() - kExitExtension);
-    while (to_d.points.size() > 2 && to_d.points.back().t > d_time) to_d.points.pop_back();
+    Trajectory to_d;
+    for (const TrajectoryPoint& p : traj.points) {
+      if (to_d.points.size() >= 2 && p.t > d_time) break;
+      to_d.points.push_back(p);
+    }
     const MinTtc m = MinTtcAlong(
         to_d, vehicle.box(), vehicle.center_offset_m(), boxes,
         [&](double t, std::vector<VehicleState>& states) {
@@ -859,7 +863,7 @@ struct IcmpPlanner::Impl {
           (committed[i] || arrival[i] < arrival[j] ? obstacles : later).push_back(i);
         }
         const TrafficPrediction pred = PredictTraffic(
-            snap, x, opt.prediction_idm, last_coop, opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
+            snap, opt.prediction_idm, last_coop, opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
         Trajectory rest = last_plan;
         rest.points.erase(
             std::remove_if(rest.points.begin(), rest.points.end(),

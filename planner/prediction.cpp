@@ -37,10 +37,9 @@ double TrafficPrediction::TimeAtStation(int i, double s) const {
   return std::numeric_limits<double>::infinity();
 }
 
-TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot,
-                                 const world::Intersection& intersection,
-                                 const world::IdmParams& idm, int yielding_id, double yield_accel,
-                                 double yield_until, double horizon, double dt) {
+TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot, const world::IdmParams& idm,
+                                 int yielding_id, double yield_accel, double yield_until,
+                                 double horizon, double dt) {
   TrafficPrediction pred;
   pred.t0 = snapshot.t;
   pred.dt = dt;
@@ -64,7 +63,6 @@ TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot,
     s[i] = o.s;
     v[i] = std::max(o.state.speed, 0.0);
   }
-  (void)intersection;
   std::vector<double> a(m);
   for (int k = 0; k < n; ++k) {
     for (std::size_t i = 0; i < m; ++i) {

@@ -38,9 +38,8 @@ struct TrafficPrediction {
 /// Predicts every vehicle of `snapshot` over `horizon` [s] every dt. `yielding_id` (0 for none)
 /// decelerates at `yield_accel` [m/s^2] (H) until `yield_until` [s, absolute], never below
 /// standstill.
-TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot,
-                                 const world::Intersection& intersection,
-                                 const world::IdmParams& idm, int yielding_id, double yield_accel,
-                                 double yield_until, double horizon, double dt = 0.1);
+TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot, const world::IdmParams& idm,
+                                 int yielding_id, double yield_accel, double yield_until,
+                                 double horizon, double dt = 0.1);
 
 }  // namespace turnlab::planner

@@ -251,10 +251,7 @@ void Traffic::Decide(OncomingVehicle& v, double t, const EgoHistory& history) co
 }
 
 double Traffic::Accelerate(const OncomingVehicle& v, const OncomingVehicle* leader,
-                           const EgoNow& ego, double t, const EgoHistory& history,
-                           bool& braking_for_ego) const {
-  (void)t;
-  (void)history;
+                           const EgoNow& ego, bool& braking_for_ego) const {
   const OncomingLane& lane = intersection_.oncoming_lanes()[v.lane];
   const IdmParams& idm = params_.idm;
   double a = leader != nullptr
@@ -322,7 +319,7 @@ void Traffic::Step(double t, double dt, const EgoHistory& history, const EgoNow&
       OncomingVehicle& v = vehicles_[idx];
       if (!v.active) continue;
       bool braking = false;
-      accel_scratch_[idx] = Accelerate(v, leader, ego, t, history, braking);
+      accel_scratch_[idx] = Accelerate(v, leader, ego, braking);
       v.memory.braking_for_ego = braking;
       leader = &v;
     }

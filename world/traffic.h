@@ -148,7 +148,7 @@ class Traffic {
  private:
   void Decide(OncomingVehicle& v, double t, const EgoHistory& history) const;
   double Accelerate(const OncomingVehicle& v, const OncomingVehicle* leader, const EgoNow& ego,
-                    double t, const EgoHistory& history, bool& braking_for_ego) const;
+                    bool& braking_for_ego) const;
 
   const Intersection& intersection_;
   TrafficParams params_;
