@@ -524,10 +524,11 @@ ScenarioDiagnostic FromValidationMessage(const LoadContext& ctx, const std::stri
 
 }  // namespace
 
-Scenario LoadScenarioText(std::string_view yaml, const std::string& source_name) {
-  LoadContext ctx;
-  ctx.file = source_name;
+namespace {
 
+// Parses `yaml` (one map of scenario fields) and reads the keys present onto `scenario`, then
+// checks the cross-field rules; throws ScenarioError with every problem found.
+void ReadScenarioText(Scenario& scenario, std::string_view yaml, LoadContext& ctx) {
   // parse
   std::vector<YAML::Node> docs;
   try {
@@ -556,9 +557,6 @@ Scenario LoadScenarioText(std::string_view yaml, const std::string& source_name)
   }
 
   // every field, with its type and range
-  Scenario scenario;
-  scenario.name = std::filesystem::path(source_name).stem().string();
-  scenario.source = source_name;
   try {
     YamlReader reader(ctx, root, "");
     scenario.VisitFields(reader);
@@ -573,7 +571,25 @@ Scenario LoadScenarioText(std::string_view yaml, const std::string& source_name)
   for (auto& e : ExplicitVehicleRules(scenario)) errors.push_back(std::move(e));
   for (const auto& e : errors) ctx.diagnostics.push_back(FromValidationMessage(ctx, e));
   if (!ctx.diagnostics.empty()) Throw(std::move(ctx.diagnostics));
+}
+
+}  // namespace
+
+Scenario LoadScenarioText(std::string_view yaml, const std::string& source_name) {
+  LoadContext ctx;
+  ctx.file = source_name;
+  Scenario scenario;
+  scenario.name = std::filesystem::path(source_name).stem().string();
+  scenario.source = source_name;
+  ReadScenarioText(scenario, yaml, ctx);
   return scenario;
+}
+
+Scenario OverlayScenarioText(Scenario base, std::string_view yaml, const std::string& source_name) {
+  LoadContext ctx;
+  ctx.file = source_name;
+  ReadScenarioText(base, yaml, ctx);
+  return base;
 }
 
 Scenario LoadScenarioFile(const std::filesystem::path& path) {

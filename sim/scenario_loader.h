@@ -61,6 +61,12 @@ Scenario LoadScenarioFile(const std::filesystem::path& path);
 /// Scenario::source, and its stem is the default name.
 Scenario LoadScenarioText(std::string_view yaml, const std::string& source_name);
 
+/// Reads the fields present in the YAML map `yaml` onto `base` (absent keys keep the values of
+/// `base`), with the checks of LoadScenarioText, then the cross-field rules on the result.
+/// Study files use it to override fields of a base scenario. Throws ScenarioError naming
+/// `source_name`, the line in `yaml` and the field.
+Scenario OverlayScenarioText(Scenario base, std::string_view yaml, const std::string& source_name);
+
 /// Markdown reference of every scenario field: for each section a table of the field path,
 /// type, unit, default, admissible values and description, generated from a default Scenario
 /// (so it cannot drift from the code). docs/scenario-format.md embeds it verbatim.
