@@ -14,3 +14,13 @@ foreach(dir common world vehicles planner sim render app)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# scripts/study_figures.py on a small generated study folder; Debian's python3-matplotlib lives
+# with /usr/bin/python3, which is preferred over other interpreters on the PATH.
+find_program(TURNLAB_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(TURNLAB_PYTHON3 python3)
+if(TURNLAB_PYTHON3)
+  add_test(NAME scripts_study_figures
+           COMMAND ${TURNLAB_PYTHON3} ${TURNLAB_ROOT}/tests/scripts/study_figures_test.py
+           WORKING_DIRECTORY ${TURNLAB_ROOT})
+endif()
