@@ -29,8 +29,8 @@ struct Summary {
   double mean = 0.0;    // arithmetic mean
   double sd = 0.0;      // sample standard deviation (divisor n - 1); NaN when n == 1
   double median = 0.0;  // middle value, mean of the two middle values when n is even
-  double min = 0.0;     //
-  double max = 0.0;     //
+  double min = 0.0;     // smallest value
+  double max = 0.0;     // largest value
   int n_nan = 0;        // NaN values skipped (not part of n)
 };
 
