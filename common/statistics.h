@@ -25,7 +25,7 @@ double NormalCdf(double z);
 
 /// Descriptive statistics of one sample.
 struct Summary {
-  int n = 0;            // finite values used
+  int n = 0;            // values used: all but the NaNs
   double mean = 0.0;    // arithmetic mean
   double sd = 0.0;      // sample standard deviation (divisor n - 1); NaN when n == 1
   double median = 0.0;  // middle value, mean of the two middle values when n is even
