@@ -26,5 +26,7 @@ using Action = std::function<int()>;
 /// run, validate, demo, scenario-reference (app/run_commands.cpp).
 void AddRunCommands(CLI::App& app, Action& action);
 void AddDataCommands(CLI::App& app, Action& action);
+/// study, study merge (app/study_commands.cpp).
+void AddStudyCommands(CLI::App& app, Action& action);
 
 }  // namespace turnlab::app

@@ -142,6 +142,7 @@ void AddRunCommands(CLI::App& app, Action& action) {
   });
 
   AddRenderCommands(app, action);  // render RUN_DIR (app/render_commands.cpp)
+  AddStudyCommands(app, action);   // study, study merge (app/study_commands.cpp)
 }
 
 }  // namespace turnlab::app

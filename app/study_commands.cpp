@@ -1,0 +1,341 @@
+// turnlab study STUDY.yaml / turnlab study merge DIR...: runs a study's scenarios x planners in
+// parallel processes, one record per finished run, and builds the study's tables, figures and
+// report from the records (docs/studies.md). A process per run isolates the runs: a crash or an
+// abort in one becomes that run's "error" record, and a study interrupted at any point keeps
+// every record already written, so a rerun only does what is missing.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/cli.h"
+#include "app/run_scene.h"
+#include "common/atomic_file.h"
+#include "planner/icmp_planner.h"
+#include "sim/outputs.h"
+#include "sim/simulation.h"
+#include "sim/study.h"
+#include "sim/study_report.h"
+
+namespace turnlab::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct StudyFlags {
+  std::string study;
+  std::string out;
+  int jobs = 0;  // 0: one per core
+  std::string shard;
+  bool keep_logs = false;
+  bool figures = true;
+};
+
+struct MergeFlags {
+  std::vector<std::string> dirs;
+  std::string out;
+  bool figures = true;
+};
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// "I/N" -> (I, N), 1 <= I <= N.
+std::pair<int, int> ParseShard(const std::string& text) {
+  int i = 0, n = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n) {
+    throw BadInput("--shard " + text + ": expected I/N with 1 <= I <= N, e.g. 2/8");
+  }
+  return {i, n};
+}
+
+// Progress of a study: a bar on a terminal, a plain line every 5 % otherwise.
+class Progress {
+ public:
+  Progress(int total, int skipped) : total_(total), done_(skipped), tty_(isatty(2) != 0) {
+    start_ = std::chrono::steady_clock::now();
+    if (skipped > 0) {
+      std::printf("%d of %d runs already finished in the study folder\n", skipped, total);
+      std::fflush(stdout);
+    }
+  }
+  void Finished(bool failed) {
+    ++done_;
+    failed_ += failed ? 1 : 0;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (tty_) {
+      const int width = 30;
+      const int filled = total_ > 0 ? width * done_ / total_ : width;
+      std::fprintf(stderr, "\r[%s%s] %d/%d runs, %d failed, %.0f s",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                   done_, total_, failed_, elapsed);
+      if (done_ == total_) std::fprintf(stderr, "\n");
+    } else {
+      const int step = std::max(1, total_ / 20);
+      if (done_ % step == 0 || done_ == total_) {
+        std::printf("study: %d/%d runs, %d failed, %.1f s\n", done_, total_, failed_, elapsed);
+        std::fflush(stdout);
+      }
+    }
+  }
+
+ private:
+  int total_;
+  int done_;
+  int failed_ = 0;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+fs::path RecordPath(const fs::path& out, const std::string& id) {
+  return out / "runs" / (id + ".json");
+}
+
+// The body of one run's process: simulate, score, write the record (and the logs of the case
+// run, or of every run with --keep-logs).
+void RunOne(const sim::StudyRun& run, const fs::path& out, bool keep_logs, bool is_case) {
+  sim::RunRecord record;
+  try {
+    const sim::RunLog log = sim::RunScenario(run.resolved);
+    record = sim::MakeRunRecord(run, log);
+    for (const auto& [dir, wanted] :
+         {std::pair{out / "case", is_case}, std::pair{out / "runs" / run.id, keep_logs}}) {
+      if (!wanted) continue;
+      fs::create_directories(dir);
+      WriteFileAtomic(dir / "scene.json", SceneJson(run.resolved));
+      sim::WriteRunOutputs(log, dir);
+    }
+  } catch (const std::exception& e) {
+    record = sim::FailedRunRecord(run, e.what());
+  }
+  WriteFileAtomic(RecordPath(out, run.id), sim::RecordJson(record));
+}
+
+// Runs `runs` in up to `jobs` processes at a time; returns how many failed.
+int RunPool(const std::vector<sim::StudyRun>& runs, const fs::path& out, int jobs, bool keep_logs,
+            const sim::StudyCase& figure_case, Progress& progress) {
+  std::map<pid_t, const sim::StudyRun*> running;
+  int failed = 0;
+  const auto reap = [&] {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid <= 0) return;
+    const auto it = running.find(pid);
+    if (it == running.end()) return;
+    const sim::StudyRun& run = *it->second;
+    running.erase(it);
+    bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(RecordPath(out, run.id));
+    if (!ok) {
+      const std::string why = WIFSIGNALED(status) ? "the run's process died of signal " +
+                                                        std::to_string(WTERMSIG(status))
+                                                  : "the run's process exited without a record";
+      WriteFileAtomic(RecordPath(out, run.id), sim::RecordJson(sim::FailedRunRecord(run, why)));
+    } else {
+      const sim::RunRecord r =
+          sim::ParseRecordJson(ReadText(RecordPath(out, run.id)), RecordPath(out, run.id).string());
+      for (const auto& [k, v] : r.row) {
+        if (k == "status" && v == "error") ok = false;
+      }
+    }
+    failed += ok ? 0 : 1;
+    progress.Finished(!ok);
+  };
+  for (const sim::StudyRun& run : runs) {
+    while (static_cast<int>(running.size()) >= jobs) reap();
+    const bool is_case = !figure_case.planner.empty() && run.cell == figure_case.cell &&
+                         run.scenario == figure_case.scenario &&
+                         run.planner == figure_case.planner && run.point == 0;
+    std::fflush(stdout);
+    std::fflush(stderr);
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("cannot start a run process (fork failed)");
+    if (pid == 0) {
+      RunOne(run, out, keep_logs, is_case);
+      std::_Exit(0);
+    }
+    running[pid] = &run;
+  }
+  while (!running.empty()) reap();
+  return failed;
+}
+
+// Every record in the study folder `dir`, checked against the study's run ids.
+std::vector<sim::RunRecord> ReadRecords(const fs::path& dir) {
+  std::vector<sim::RunRecord> records;
+  if (!fs::is_directory(dir / "runs")) return records;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "runs")) {
+    if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) records.push_back(sim::ParseRecordJson(ReadText(f), f.string()));
+  return records;
+}
+
+// The figures script: from the source tree, beside the assets.
+fs::path FiguresScript() {
+  return fs::path(TURNLAB_ASSETS_DIR).parent_path() / "scripts" / "study_figures.py";
+}
+
+// Writes the study's tables, figures and report from the records in `dir`.
+void BuildOutputs(const fs::path& dir, const sim::StudySpec& spec, bool figures) {
+  const std::vector<sim::RunRecord> records = ReadRecords(dir);
+  WriteFileAtomic(dir / "results.csv", sim::ResultsCsv(records));
+  WriteFileAtomic(dir / "timing.csv", sim::TimingCsv(records));
+  WriteFileAtomic(dir / "samples.csv", sim::SamplesCsv(records));
+  WriteFileAtomic(dir / "cycles.csv", sim::CyclesCsv(records));
+  WriteFileAtomic(dir / "table.md", sim::StudyTables(spec, records));
+  std::vector<std::string> figure_files;
+  if (figures) {
+    const fs::path script = FiguresScript();
+    const std::string cmd = "python3 '" + script.string() + "' '" + dir.string() + "'";
+    if (!fs::exists(script)) {
+      std::fprintf(stderr, "warning: %s not found: no figures\n", script.string().c_str());
+    } else if (std::system(cmd.c_str()) != 0) {
+      std::fprintf(stderr, "warning: the figures script failed (%s): tables written, no figures\n",
+                   cmd.c_str());
+    }
+  }
+  if (fs::is_directory(dir / "figures")) {
+    for (const auto& e : fs::directory_iterator(dir / "figures")) {
+      if (e.path().extension() == ".png") figure_files.push_back(e.path().filename().string());
+    }
+    std::sort(figure_files.begin(), figure_files.end());
+  }
+  WriteFileAtomic(dir / "report.html",
+                  sim::StudyReportHtml(spec, records, ReadText(dir / "table.md"), figure_files));
+  std::printf(
+      "study %s: %zu runs in %s: results.csv, timing.csv, samples.csv, cycles.csv, "
+      "table.md, %zu figures, report.html\n",
+      spec.name.c_str(), records.size(), dir.string().c_str(), figure_files.size());
+}
+
+// Prepares the study folder: the study file copied in, or the same one found there.
+void PrepareFolder(const fs::path& out, const sim::StudySpec& spec) {
+  fs::create_directories(out / "runs");
+  const fs::path copy = out / "study.yaml";
+  if (fs::exists(copy)) {
+    if (ReadText(copy) != spec.text) {
+      throw BadInput(out.string() +
+                     " holds the runs of a different study (its study.yaml differs"
+                     " from " +
+                     spec.source + "); use another --out or remove the folder");
+    }
+  } else {
+    WriteFileAtomic(copy, spec.text);
+  }
+}
+
+int RunStudy(const StudyFlags& f) {
+  const sim::StudySpec spec = sim::LoadStudyFile(f.study);
+  std::vector<sim::StudyRun> runs = sim::ExpandStudy(spec);
+  const std::size_t total = runs.size();
+  if (!f.shard.empty()) {
+    const auto [i, n] = ParseShard(f.shard);
+    runs = sim::ShardOf(std::move(runs), i, n);
+  }
+  const fs::path out = f.out.empty() ? fs::path("out") / "studies" / spec.name : fs::path(f.out);
+  PrepareFolder(out, spec);
+  std::vector<sim::StudyRun> pending;
+  for (auto& r : runs) {
+    if (!fs::exists(RecordPath(out, r.id))) pending.push_back(std::move(r));
+  }
+  const int jobs =
+      f.jobs > 0 ? f.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
+  std::printf("study %s: %zu runs (%zu scenarios x %zu planners%s), %zu to run, %d jobs\n",
+              spec.name.c_str(), runs.size(), total / spec.planners.size(), spec.planners.size(),
+              f.shard.empty() ? "" : (", shard " + f.shard + " of them").c_str(), pending.size(),
+              jobs);
+  (void)planner::DefaultConflictModels();  // loaded once, shared by the run processes
+  Progress progress(static_cast<int>(runs.size()), static_cast<int>(runs.size() - pending.size()));
+  const auto start = std::chrono::steady_clock::now();
+  const int failed = RunPool(pending, out, jobs, f.keep_logs, spec.figure_case, progress);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("study %s: %zu runs done in %.1f s wall, %d failed\n", spec.name.c_str(),
+              pending.size(), wall, failed);
+  BuildOutputs(out, spec, f.figures);
+  return failed > 0 ? kExitRunError : kExitOk;
+}
+
+int MergeStudies(const MergeFlags& f) {
+  const fs::path out = f.out.empty() ? fs::path(f.dirs.front()) : fs::path(f.out);
+  std::string text;
+  for (const auto& d : f.dirs) {
+    const fs::path copy = fs::path(d) / "study.yaml";
+    if (!fs::exists(copy)) throw BadInput(d + ": not a study folder (no study.yaml)");
+    const std::string t = ReadText(copy);
+    if (!text.empty() && t != text) {
+      throw BadInput(d + ": holds a different study than " + f.dirs.front() +
+                     " (study.yaml differs)");
+    }
+    text = t;
+  }
+  // the study file is read back from the copy, so relative scenario paths must still resolve:
+  // they are resolved against the current folder
+  const sim::StudySpec spec = sim::LoadStudyText(
+      text, (fs::path(f.dirs.front()) / "study.yaml").string(), fs::current_path());
+  fs::create_directories(out / "runs");
+  if (!fs::exists(out / "study.yaml")) WriteFileAtomic(out / "study.yaml", text);
+  int copied = 0;
+  for (const auto& d : f.dirs) {
+    if (fs::equivalent(fs::path(d), out)) continue;
+    for (const auto& rec : ReadRecords(d)) {
+      WriteFileAtomic(RecordPath(out, rec.id), sim::RecordJson(rec));
+      ++copied;
+    }
+    if (fs::exists(fs::path(d) / "case") && !fs::exists(out / "case")) {
+      fs::copy(fs::path(d) / "case", out / "case", fs::copy_options::recursive);
+    }
+  }
+  std::printf("merged %d run records into %s\n", copied, out.string().c_str());
+  BuildOutputs(out, spec, f.figures);
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddStudyCommands(CLI::App& app, Action& action) {
+  auto flags = std::make_shared<StudyFlags>();
+  CLI::App* study = app.add_subcommand(
+      "study", "Run a study (scenarios x planners) in parallel and build its tables and report");
+  study->add_option("study", flags->study, "Study file (YAML, docs/studies.md)");
+  study->add_option("--out", flags->out, "Study folder (default out/studies/<study name>)");
+  study->add_option("--jobs", flags->jobs, "Runs at a time (default: one per core)")
+      ->check(CLI::Range(1, 256));
+  study->add_option("--shard", flags->shard, "Run only slice I of N (1-based), e.g. 2/8");
+  study->add_flag("--keep-logs", flags->keep_logs, "Write every run's logs into runs/<run id>/");
+  study->add_flag("!--no-figures", flags->figures, "Skip the matplotlib figures");
+
+  auto merge = std::make_shared<MergeFlags>();
+  CLI::App* merge_cmd =
+      study->add_subcommand("merge", "Join the folders of study shards and rebuild the outputs");
+  merge_cmd->add_option("dirs", merge->dirs, "Study folders of the same study")->required();
+  merge_cmd->add_option("--out", merge->out, "Merged folder (default: the first folder)");
+  merge_cmd->add_flag("!--no-figures", merge->figures, "Skip the matplotlib figures");
+  merge_cmd->callback([&action, merge] { action = [merge] { return MergeStudies(*merge); }; });
+
+  study->callback([&action, flags, study] {
+    if (study->got_subcommand("merge")) return;
+    if (flags->study.empty()) throw CLI::RequiredError("study");
+    action = [flags] { return RunStudy(*flags); };
+  });
+}
+
+}  // namespace turnlab::app
