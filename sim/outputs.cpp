@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "common/atomic_file.h"
+#include "sim/tracking.h"
 
 namespace turnlab::sim {
 namespace {
@@ -173,6 +174,18 @@ std::string PlansJsonl(const RunLog& log) {
     j["trajectory"] = traj;
     out += j.dump() + "\n";
   }
+    // both vehicle models' verdicts (simulation.check_drivability; null when not checked)
+    auto verdict = [](const planner::DrivabilityReport& d) {
+      return Json{{"passed", d.passed},
+                  {"failed_pairs", d.failed_pairs},
+                  {"worst_score", Num(d.worst.score)},
+                  {"worst_position_m", Num(d.worst_position_error_m)},
+                  {"worst_heading_rad", Num(d.worst_heading_error_rad)},
+                  {"worst_speed_mps", Num(d.worst_speed_error_mps)}};
+    };
+    j["drivability"] = p.drivability.checked ? Json{{"kinematic", verdict(p.drivability.kinematic)},
+                                                    {"bullet", verdict(p.drivability.bullet)}}
+                                             : Json(nullptr);
   return out;
 }
 
@@ -234,6 +247,7 @@ std::string SummaryJson(const RunLog& log) {
   j["drivers"] = drivers;
   return j.dump(2) + "\n";
 }
+  j["tracking"] = Json::parse(TrackingJson(ComputeTracking(log)));
 
 std::vector<std::filesystem::path> WriteRunOutputs(const RunLog& log,
                                                    const std::filesystem::path& dir) {

@@ -8,6 +8,7 @@
 
 #include "common/trajectory.h"
 #include "common/vehicle_state.h"
+#include "planner/drivability.h"
 #include "planner/planner.h"
 #include "sim/scenario.h"
 #include "vehicles/controls.h"
@@ -42,10 +43,19 @@ struct VehicleSample {
   world::DriverMemory memory;
 };
 
+/// Verdicts of both vehicle models on one plan (simulation.check_drivability; sim/tracking.h
+/// counts how they agree).
+struct PlanDrivability {
+  bool checked = false;  // false: checking off, fewer than two states, or the plan unchanged
+  planner::DrivabilityReport kinematic;  // eq. 17 per pair, kinematic bicycle
+  planner::DrivabilityReport bullet;     // Bullet rollout along the whole plan
+};
+
 /// One planning cycle.
 struct PlanRecord {
   double t = 0.0;
   planner::PlanResult result;
+  PlanDrivability drivability;
 };
 
 struct CollisionRecord {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "common/random.h"
+#include "planner/drivability.h"
 #include "planner/gap_acceptance.h"
 #include "vehicles/bullet_world.h"
 #include "vehicles/tracking_controller.h"
@@ -29,7 +30,6 @@ std::string_view ToString(RunStatus s) {
   return "error";
 }
 
-std::vector<std::string> PlannerNames() { return {"icmp", "gap"}; }
 
 std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Scenario& scenario,
                                               const world::Intersection& intersection) {
@@ -38,6 +38,7 @@ std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Sce
   }
   if (name == "icmp") {
     const planner::IcmpOptions& o = scenario.planner.icmp;
+  }
     return std::make_unique<planner::IcmpPlanner>(
         intersection, scenario.ego.vehicle, scenario.ego.controller, o,
         o.conflict_model == "gmm" ? planner::DefaultConflictModels() : planner::ConflictModels{});
@@ -78,6 +79,7 @@ class Run {
   void Execute() {
     const double dt = scenario_.simulation.physics_dt_s;
     const int plan_every = static_cast<int>(std::lround(scenario_.simulation.planning_dt_s / dt));
+    if (scenario.simulation.check_drivability) MakeCheckers();
     const int record_every = static_cast<int>(std::lround(scenario_.simulation.record_dt_s / dt));
     const int steps = static_cast<int>(std::lround(scenario_.duration_s / dt));
     Observe(ego_->state());
@@ -160,7 +162,43 @@ class Run {
     plan_ = planner_->Plan(snap);
     const auto stop = std::chrono::steady_clock::now();
     plan_.solve_time_ms = std::chrono::duration<double, std::milli>(stop - start).count();
-    log_.plans.push_back({t, plan_});
+    log_.plans.push_back({t, plan_, {}});
+    if (kinematic_checker_) CheckDrivability(log_.plans.back());
+  }
+
+  // both vehicle models under the planner's thresholds, every pair evaluated (full report)
+  void MakeCheckers() {
+    planner::DrivabilityOptions o = scenario_.planner.icmp.drivability;
+    o.stop_at_first_failure = false;
+    o.model = "kinematic";
+    kinematic_checker_ =
+        planner::MakeVehicleModelChecker(o, scenario_.ego.vehicle, scenario_.ego.controller);
+    o.model = "bullet";
+    bullet_checker_ =
+        planner::MakeVehicleModelChecker(o, scenario_.ego.vehicle, scenario_.ego.controller);
+  }
+
+  // records both verdicts on a new plan; a plan the same as the last checked one is not checked
+  // again (a planner that keeps its plan), nor one with fewer than two states
+  void CheckDrivability(PlanRecord& record) {
+    const Trajectory& plan = record.result.trajectory;
+    if (plan.points.size() < 2 || plan.path.empty() || SameMotion(plan, last_checked_)) return;
+    record.drivability.checked = true;
+    record.drivability.kinematic = kinematic_checker_->Check(plan);
+    record.drivability.bullet = bullet_checker_->Check(plan);
+    last_checked_ = plan;
+  }
+
+  static bool SameMotion(const Trajectory& a, const Trajectory& b) {
+    if (a.points.size() != b.points.size()) return false;
+    for (std::size_t i = 0; i < a.points.size(); ++i) {
+      const TrajectoryPoint &p = a.points[i], &q = b.points[i];
+      if (p.t != q.t || p.position.x != q.position.x || p.position.y != q.position.y ||
+          p.yaw != q.yaw || p.speed != q.speed || p.accel != q.accel) {
+        return false;
+      }
+    }
+    return true;
   }
 
   void Record(double t) {
@@ -247,6 +285,9 @@ class Run {
   std::map<int, int> boxes_;           // vehicle id -> Bullet box id
   std::map<int, int> box_to_vehicle_;  // Bullet box id -> vehicle id
   std::map<int, bool> interacted_;
+  std::unique_ptr<planner::VehicleModelChecker> kinematic_checker_;  // set: check_drivability
+  std::unique_ptr<planner::VehicleModelChecker> bullet_checker_;
+  Trajectory last_checked_;
 };
 
 }  // namespace
