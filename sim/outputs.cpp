@@ -172,8 +172,6 @@ std::string PlansJsonl(const RunLog& log) {
       next = q.t + 0.2;
     }
     j["trajectory"] = traj;
-    out += j.dump() + "\n";
-  }
     // both vehicle models' verdicts (simulation.check_drivability; null when not checked)
     auto verdict = [](const planner::DrivabilityReport& d) {
       return Json{{"passed", d.passed},
@@ -186,6 +184,8 @@ std::string PlansJsonl(const RunLog& log) {
     j["drivability"] = p.drivability.checked ? Json{{"kinematic", verdict(p.drivability.kinematic)},
                                                     {"bullet", verdict(p.drivability.bullet)}}
                                              : Json(nullptr);
+    out += j.dump() + "\n";
+  }
   return out;
 }
 
@@ -245,9 +245,9 @@ std::string SummaryJson(const RunLog& log) {
                        {"noncompliant", d.traits.noncompliant}});
   }
   j["drivers"] = drivers;
+  j["tracking"] = Json::parse(TrackingJson(ComputeTracking(log)));
   return j.dump(2) + "\n";
 }
-  j["tracking"] = Json::parse(TrackingJson(ComputeTracking(log)));
 
 std::vector<std::filesystem::path> WriteRunOutputs(const RunLog& log,
                                                    const std::filesystem::path& dir) {

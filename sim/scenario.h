@@ -49,25 +49,25 @@ struct SimulationSpec {
   double physics_dt_s = 0.01;  // [s] fixed physics step (100 Hz)
   double planning_dt_s = 0.1;  // [s] planning period (10 Hz)
   double record_dt_s = 0.1;    // [s] tracks.csv period (10 Hz)
-
-  template <class V>
-  void VisitFields(V&& v) {
-    v(FieldInfo{"physics_dt_s", "s", "fixed physics step", Range::Closed(0.001, 0.02)},
   // check every new plan with both vehicle models of planner/drivability.h (kinematic bicycle,
   // Bullet rollout) under planner.icmp.drivability's thresholds and record both verdicts
   // (docs/tracking.md); off by default: the Bullet rollout of every plan costs about 10x the run
   bool check_drivability = false;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"physics_dt_s", "s", "fixed physics step", Range::Closed(0.001, 0.02)},
       physics_dt_s);
     v(FieldInfo{"planning_dt_s", "s", "planning period", Range::Closed(0.02, 1.0)}, planning_dt_s);
     v(FieldInfo{"record_dt_s", "s", "recording period of tracks.csv", Range::Closed(0.01, 1.0)},
       record_dt_s);
+    v(FieldInfo{"check_drivability", "",
+                "check every new plan with both vehicle models (kinematic, Bullet rollout)"},
+      check_drivability);
   }
 };
 
 struct Scenario {
-    v(FieldInfo{"check_drivability", "",
-                "check every new plan with both vehicle models (kinematic, Bullet rollout)"},
-      check_drivability);
   std::string name = "unnamed";
   std::string source;  // file it was loaded from ("<embedded>" for built-in text)
   int seed = 1;

@@ -30,6 +30,7 @@ std::string_view ToString(RunStatus s) {
   return "error";
 }
 
+std::vector<std::string> PlannerNames() { return {"icmp", "gap"}; }
 
 std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Scenario& scenario,
                                               const world::Intersection& intersection) {
@@ -38,7 +39,6 @@ std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Sce
   }
   if (name == "icmp") {
     const planner::IcmpOptions& o = scenario.planner.icmp;
-  }
     return std::make_unique<planner::IcmpPlanner>(
         intersection, scenario.ego.vehicle, scenario.ego.controller, o,
         o.conflict_model == "gmm" ? planner::DefaultConflictModels() : planner::ConflictModels{});
@@ -74,12 +74,12 @@ class Run {
         intersection_.EgoStart(scenario.ego.distance_to_stop_line_m, scenario.ego.speed_mps);
     ego_ = &world_.AddEgo(scenario.ego.vehicle, start);
     log_.planner = std::string(planner_->name());
+    if (scenario.simulation.check_drivability) MakeCheckers();
   }
 
   void Execute() {
     const double dt = scenario_.simulation.physics_dt_s;
     const int plan_every = static_cast<int>(std::lround(scenario_.simulation.planning_dt_s / dt));
-    if (scenario.simulation.check_drivability) MakeCheckers();
     const int record_every = static_cast<int>(std::lround(scenario_.simulation.record_dt_s / dt));
     const int steps = static_cast<int>(std::lround(scenario_.duration_s / dt));
     Observe(ego_->state());
@@ -280,14 +280,14 @@ class Run {
   vehicles::TrackingController controller_;
   std::unique_ptr<planner::Planner> planner_;
   planner::PlanResult plan_;
+  std::unique_ptr<planner::VehicleModelChecker> kinematic_checker_;  // set: check_drivability
+  std::unique_ptr<planner::VehicleModelChecker> bullet_checker_;
+  Trajectory last_checked_;
   world::EgoHistory history_;
   double path_s_ = 0.0;
   std::map<int, int> boxes_;           // vehicle id -> Bullet box id
   std::map<int, int> box_to_vehicle_;  // Bullet box id -> vehicle id
   std::map<int, bool> interacted_;
-  std::unique_ptr<planner::VehicleModelChecker> kinematic_checker_;  // set: check_drivability
-  std::unique_ptr<planner::VehicleModelChecker> bullet_checker_;
-  Trajectory last_checked_;
 };
 
 }  // namespace
