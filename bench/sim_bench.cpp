@@ -24,6 +24,25 @@ void BM_DefaultScenarioGap(benchmark::State& state) {
 }
 BENCHMARK(BM_DefaultScenarioGap)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+// The shipped scenario with simulation.check_drivability on: both vehicle models (kinematic
+// bicycle, Bullet rollout of the whole plan) check every new plan (sim/tracking.h).
+void BM_DefaultScenarioGapCheckDrivability(benchmark::State& state) {
+  turnlab::sim::Scenario s =
+      turnlab::sim::LoadScenarioFile(TURNLAB_SOURCE_DIR "/assets/scenarios/default.yaml");
+  s.planner.name = "gap";
+  s.simulation.check_drivability = true;
+  double simulated = 0.0, checked = 0.0;
+  for (auto _ : state) {
+    const turnlab::sim::RunLog log = turnlab::sim::RunScenario(s);
+    simulated += log.end_time;
+    for (const auto& p : log.plans) checked += p.drivability.checked ? 1.0 : 0.0;
+    benchmark::DoNotOptimize(log.ego.data());
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["checked_plans_per_run"] = checked / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_DefaultScenarioGapCheckDrivability)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
 // The same scenario held to its full duration (the ego never crosses: critical gap 1000 s),
 // so the figure covers the whole traffic population too.
 void BM_DefaultScenarioFullDuration(benchmark::State& state) {

@@ -51,7 +51,8 @@ struct SimulationSpec {
   double record_dt_s = 0.1;    // [s] tracks.csv period (10 Hz)
   // check every new plan with both vehicle models of planner/drivability.h (kinematic bicycle,
   // Bullet rollout) under planner.icmp.drivability's thresholds and record both verdicts
-  // (docs/tracking.md); off by default: the Bullet rollout of every plan costs about 10x the run
+  // (docs/tracking.md); off by default: the Bullet rollout of every plan makes the default run
+  // ~50x slower (bench/sim_bench: 11x real time instead of 560x)
   bool check_drivability = false;
 
   template <class V>
