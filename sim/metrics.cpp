@@ -623,4 +623,12 @@ std::string MetricsJson(const RunMetrics& m) {
   return j.dump();
 }
 
+std::string MetricsJson(const RunLog& log) {
+  try {
+    return MetricsJson(ComputeMetrics(log));
+  } catch (const std::exception& e) {
+    return Json{{"error", e.what()}}.dump();
+  }
+}
+
 }  // namespace turnlab::sim

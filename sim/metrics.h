@@ -129,6 +129,10 @@ RunMetrics ComputeMetrics(const RunLog& log, const MetricsOptions& options = {})
 /// the per-vehicle PETs, the prediction records and the jerk samples. Non-finite values: null.
 std::string MetricsJson(const RunMetrics& m);
 
+/// MetricsJson(ComputeMetrics(log)) with default options, or {"error": "..."} when the log
+/// cannot be scored; never throws for a bad log. The "metrics" object of summary.json.
+std::string MetricsJson(const RunLog& log);
+
 /// Confusion counts of `records` against `actual` (member pointer to actual or order_actual).
 ConfusionCounts CountPredictions(const std::vector<PredictionRecord>& records,
                                  std::string PredictionRecord::*actual);

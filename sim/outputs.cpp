@@ -7,6 +7,8 @@
 #include <string_view>
 
 #include "common/atomic_file.h"
+#include "sim/metrics.h"
+#include "sim/scenario_loader.h"
 #include "sim/tracking.h"
 
 namespace turnlab::sim {
@@ -245,6 +247,7 @@ std::string SummaryJson(const RunLog& log) {
                        {"noncompliant", d.traits.noncompliant}});
   }
   j["drivers"] = drivers;
+  j["metrics"] = Json::parse(MetricsJson(log));  // sim/metrics.h, docs/metrics.md
   j["tracking"] = Json::parse(TrackingJson(ComputeTracking(log)));
   return j.dump(2) + "\n";
 }
@@ -258,6 +261,7 @@ std::vector<std::filesystem::path> WriteRunOutputs(const RunLog& log,
     written.push_back(dir / name);
   };
   // the logs first, the summary last: a summary on disk means the run's outputs are complete
+  write("scenario.yaml", SaveScenarioYaml(log.scenario));
   write("tracks.csv", TracksCsv(log));
   write("ego.csv", EgoCsv(log));
   write("drivers.csv", DriversCsv(log));

@@ -752,6 +752,103 @@ class ReferenceWriter {
 
 }  // namespace
 
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// saving
+
+/// `s` as a YAML double-quoted scalar (JSON escapes are valid YAML escapes).
+std::string Quoted(std::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned char>(c));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+/// The shortest decimal text that reads back as exactly x.
+std::string ExactNumber(double x) {
+  char buf[40];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
+  return ec == std::errc() ? std::string(buf, end) : FormatNumber(x);
+}
+
+/// The saving visitor: `key: value` lines (block style, two spaces per level), or, with
+/// `flow`, `key: value` pairs joined by ", " for a flow map. NaN doubles are left out.
+class YamlWriter {
+ public:
+  explicit YamlWriter(int depth = 0, bool flow = false) : depth_(depth), flow_(flow) {}
+
+  void operator()(const FieldInfo& f, double& x) {
+    if (!std::isnan(x)) Put(f.name, ExactNumber(x));
+  }
+  void operator()(const FieldInfo& f, int& x) { Put(f.name, std::to_string(x)); }
+  void operator()(const FieldInfo& f, bool& x) { Put(f.name, x ? "true" : "false"); }
+  void operator()(const FieldInfo& f, std::string& x) { Put(f.name, Quoted(x)); }
+
+  template <class S>
+  void Section(std::string_view name, std::string_view /*doc*/, S& sub) {
+    out_ += Indent() + std::string(name) + ":\n";
+    YamlWriter inner(depth_ + 1);
+    sub.VisitFields(inner);
+    inner.Extras(sub);
+    out_ += inner.out_;
+  }
+
+  template <class S>
+  void Extras(S& /*section*/) {}
+  void Extras(world::TrafficParams& traffic) {
+    if (!traffic.lane_shares.empty()) {
+      std::vector<std::string> shares;
+      for (const double x : traffic.lane_shares) shares.push_back(ExactNumber(x));
+      out_ += Indent() + "lane_shares: [" + Join(shares, ", ") + "]\n";
+    }
+    if (!traffic.vehicles.empty()) {
+      out_ += Indent() + "vehicles:\n";
+      for (auto& v : traffic.vehicles) {
+        YamlWriter item(0, /*flow=*/true);
+        v.VisitFields(item);
+        out_ += Indent() + "  - {" + item.out_ + "}\n";
+      }
+    }
+  }
+
+  const std::string& text() const { return out_; }
+
+ private:
+  std::string Indent() const { return std::string(2 * static_cast<std::size_t>(depth_), ' '); }
+  void Put(std::string_view key, const std::string& value) {
+    if (flow_) {
+      if (!out_.empty()) out_ += ", ";
+      out_ += std::string(key) + ": " + value;
+    } else {
+      out_ += Indent() + std::string(key) + ": " + value + "\n";
+    }
+  }
+
+  int depth_ = 0;
+  bool flow_ = false;
+  std::string out_;
+};
+
+}  // namespace
+
+std::string SaveScenarioYaml(const Scenario& scenario) {
+  Scenario copy = scenario;
+  YamlWriter w;
+  copy.VisitFields(w);
+  return "# turnlab scenario (resolved): every field, as the run used it\n" + w.text();
+}
+
 std::string ScenarioReference() {
   Scenario s;
   ReferenceWriter w;

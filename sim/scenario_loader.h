@@ -67,6 +67,13 @@ Scenario LoadScenarioText(std::string_view yaml, const std::string& source_name)
 /// `source_name`, the line in `yaml` and the field.
 Scenario OverlayScenarioText(Scenario base, std::string_view yaml, const std::string& source_name);
 
+/// The scenario as YAML text in the format LoadScenarioText reads: every field VisitFields lists
+/// (doubles as the shortest text that reads back bit-identical), one nested map per
+/// section, traffic.lane_shares and traffic.vehicles when not empty; traits of listed vehicles
+/// left at NaN (drawn from the population) are left out, so they load back as drawn. Run
+/// folders carry it as scenario.yaml (the resolved scenario of the run). `source` is not written.
+std::string SaveScenarioYaml(const Scenario& scenario);
+
 /// Markdown reference of every scenario field: for each section a table of the field path,
 /// type, unit, default, admissible values and description, generated from a default Scenario
 /// (so it cannot drift from the code). docs/scenario-format.md embeds it verbatim.

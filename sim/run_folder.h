@@ -1,0 +1,34 @@
+// Reading a run folder (docs/outputs.md) back into a RunLog, so a run can be re-scored
+// (sim/metrics.h, `turnlab score RUN_DIR`) without simulating it again.
+//
+// What comes back: the scenario from scenario.yaml; planner, status, message, duration, travel
+// time, collisions and the drivers' outcomes from summary.json; every ego sample from ego.csv;
+// the oncoming vehicles at the recording instants from tracks.csv (pose, box) joined row by row
+// with drivers.csv (lane, station, speed, acceleration, driver memory); the planning cycles from
+// plans.jsonl (decision, predictions, candidates, timing, the trajectory as written: every 0.2 s,
+// position and speed only). Values carry the files' precision (docs/outputs.md). Not written to
+// the folder and so left at their defaults: the drivers' spawn times and perception factors,
+// the plans' paths and per-plan drivability verdicts, the drivers' internal perception state.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "sim/run_log.h"
+
+namespace turnlab::sim {
+
+/// A run folder that cannot be read back. what() is "FILE:LINE: what was expected" (":LINE"
+/// left out when the problem is not on one line, e.g. a missing file).
+class RunFolderError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Reads the run folder `dir` written by WriteRunOutputs (sim/outputs.h). Throws RunFolderError
+/// for a missing or unreadable file, a malformed CSV row or JSON line, a missing column or key,
+/// a value of the wrong type, times that go back, or tracks.csv and drivers.csv rows that do not
+/// match; ScenarioError (sim/scenario_loader.h) for a bad scenario.yaml.
+RunLog ReadRunFolder(const std::filesystem::path& dir);
+
+}  // namespace turnlab::sim
