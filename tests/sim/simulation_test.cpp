@@ -99,7 +99,7 @@ TEST(Simulation, RunFailingMidwayKeepsWhatItRecorded) {
   const auto dir = std::filesystem::temp_directory_path() / "turnlab_failing_run";
   std::filesystem::remove_all(dir);
   const auto files = WriteRunOutputs(log, dir);
-  EXPECT_EQ(files.size(), 5u);
+  EXPECT_EQ(files.size(), 6u);  // scenario.yaml and the five logs
   std::ifstream summary(dir / "summary.json");
   const std::string text((std::istreambuf_iterator<char>(summary)), {});
   EXPECT_NE(text.find("\"status\": \"error\""), std::string::npos);
