@@ -247,22 +247,35 @@ std::string TrackingJson(const TrackingReport& r) {
   return j.dump();
 }
 
-std::vector<ThresholdProposal> ProposeThresholds(const std::vector<TrackingReport>& runs,
+void ThresholdSamples::Append(const ThresholdSamples& o) {
+  auto add = [](std::vector<double>& to, const std::vector<double>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
+  add(position_m, o.position_m);
+  add(heading_rad, o.heading_rad);
+  add(speed_mps, o.speed_mps);
+  add(bullet_position_m, o.bullet_position_m);
+  add(bullet_heading_rad, o.bullet_heading_rad);
+}
+
+ThresholdSamples CollectThresholdSamples(const TrackingReport& r) {
+  ThresholdSamples t;
+  for (const TrackingSample& s : r.samples) {
+    t.position_m.push_back(std::hypot(s.error.lateral, s.error.longitudinal));
+    t.heading_rad.push_back(std::abs(s.error.heading));
+    t.speed_mps.push_back(std::abs(s.error.speed));
+  }
+  for (const PlanVerdicts& p : r.plans) {
+    if (!p.kinematic_passed) continue;
+    t.bullet_position_m.push_back(p.bullet_position_m);
+    t.bullet_heading_rad.push_back(p.bullet_heading_rad);
+  }
+  return t;
+}
+
+std::vector<ThresholdProposal> ProposeThresholds(const ThresholdSamples& pooled,
                                                  const planner::DrivabilityOptions& current,
                                                  const ThresholdOptions& options) {
-  std::vector<double> position, heading, speed, bullet_position, bullet_heading;
-  for (const TrackingReport& r : runs) {
-    for (const TrackingSample& s : r.samples) {
-      position.push_back(std::hypot(s.error.lateral, s.error.longitudinal));
-      heading.push_back(std::abs(s.error.heading));
-      speed.push_back(std::abs(s.error.speed));
-    }
-    for (const PlanVerdicts& p : r.plans) {
-      if (!p.kinematic_passed) continue;
-      bullet_position.push_back(p.bullet_position_m);
-      bullet_heading.push_back(p.bullet_heading_rad);
-    }
-  }
   std::vector<ThresholdProposal> out;
   auto propose = [&](const char* field, const char* basis, const std::vector<double>& values,
                      double now) {
@@ -276,24 +289,33 @@ std::vector<ThresholdProposal> ProposeThresholds(const std::vector<TrackingRepor
     p.ratio = now > 0.0 ? p.proposed / now : kNaN;
     out.push_back(p);
   };
-  propose("position_tol_m", "|position error| over one planning period, executed", position,
-          current.position_tol_m);
-  propose("heading_tol_rad", "|heading error| over one planning period, executed", heading,
-          current.heading_tol_rad);
-  propose("speed_tol_mps", "|speed error| over one planning period, executed", speed,
+  propose("position_tol_m", "|position error| over one planning period, executed",
+          pooled.position_m, current.position_tol_m);
+  propose("heading_tol_rad", "|heading error| over one planning period, executed",
+          pooled.heading_rad, current.heading_tol_rad);
+  propose("speed_tol_mps", "|speed error| over one planning period, executed", pooled.speed_mps,
           current.speed_tol_mps);
   propose("bullet_position_tol_m",
-          "worst position error of the Bullet rollout, kinematic-passed plans", bullet_position,
-          current.bullet_position_tol_m);
+          "worst position error of the Bullet rollout, kinematic-passed plans",
+          pooled.bullet_position_m, current.bullet_position_tol_m);
   propose("bullet_heading_tol_rad",
-          "worst heading error of the Bullet rollout, kinematic-passed plans", bullet_heading,
-          current.bullet_heading_tol_rad);
+          "worst heading error of the Bullet rollout, kinematic-passed plans",
+          pooled.bullet_heading_rad, current.bullet_heading_tol_rad);
   return out;
+}
+
+std::vector<ThresholdProposal> ProposeThresholds(const std::vector<TrackingReport>& runs,
+                                                 const planner::DrivabilityOptions& current,
+                                                 const ThresholdOptions& options) {
+  ThresholdSamples pooled;
+  for (const TrackingReport& r : runs) pooled.Append(CollectThresholdSamples(r));
+  return ProposeThresholds(pooled, current, options);
 }
 
 std::string ThresholdsMarkdown(const std::vector<ThresholdProposal>& proposals) {
   std::string out =
-      "| threshold | measured | samples | quantile | proposed | current | proposed / current |\n"
+      "| threshold | measured from | samples | quantile | proposed | current | proposed / current "
+      "|\n"
       "| --- | --- | --- | --- | --- | --- | --- |\n";
   char buf[512];
   for (const auto& p : proposals) {

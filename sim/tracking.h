@@ -160,6 +160,29 @@ struct ThresholdProposal {
   double ratio = 0.0;     // proposed / current (> 1: the measurements call for a looser value)
 };
 
+/// The measured values thresholds are proposed from, poolable across runs (a study runner can
+/// keep them per run and join them at the end).
+struct ThresholdSamples {
+  std::vector<double> position_m;         // |(lateral, longitudinal)| of every tracking sample
+  std::vector<double> heading_rad;        // |heading| of every tracking sample
+  std::vector<double> speed_mps;          // |speed| of every tracking sample
+  std::vector<double> bullet_position_m;  // worst Bullet rollout error, kinematic-passed plans
+  std::vector<double> bullet_heading_rad;
+
+  /// Appends `other`'s values.
+  void Append(const ThresholdSamples& other);
+};
+
+/// The values of one run's report (see ProposeThresholds).
+ThresholdSamples CollectThresholdSamples(const TrackingReport& report);
+
+/// Proposes the thresholds of planner::DrivabilityOptions from pooled measured values (the
+/// fields of ThresholdSamples, in the order position_tol_m, heading_tol_rad, speed_tol_mps,
+/// bullet_position_tol_m, bullet_heading_tol_rad); see the overload below.
+std::vector<ThresholdProposal> ProposeThresholds(const ThresholdSamples& pooled,
+                                                 const planner::DrivabilityOptions& current,
+                                                 const ThresholdOptions& options = {});
+
 /// Proposes the thresholds of planner::DrivabilityOptions from the runs' errors:
 ///   position_tol_m, heading_tol_rad, speed_tol_mps (kinematic, per pair) from the pooled samples
 ///     of every run: |(lateral, longitudinal)|, |heading|, |speed| over one planning period;
@@ -171,7 +194,8 @@ std::vector<ThresholdProposal> ProposeThresholds(const std::vector<TrackingRepor
                                                  const planner::DrivabilityOptions& current,
                                                  const ThresholdOptions& options = {});
 
-/// The proposals as a Markdown table (field, basis, samples, measured, proposed, current, ratio).
+/// The proposals as a Markdown table: field, basis, samples, measured quantile, proposed, current,
+/// proposed / current.
 std::string ThresholdsMarkdown(const std::vector<ThresholdProposal>& proposals);
 
 }  // namespace turnlab::sim

@@ -310,10 +310,33 @@ TEST(Tracking, ProposedThresholdsAreTheQuantilePlusMargin) {
   EXPECT_NEAR(p[3].proposed, 0.5, 1e-12);
   EXPECT_NEAR(p[4].proposed, 0.0375, 1e-12);
   // no measurements: the current value stays
-  const auto none = ProposeThresholds({}, current);
+  const auto none = ProposeThresholds(std::vector<TrackingReport>{}, current);
   EXPECT_EQ(none[0].samples, 0);
   EXPECT_EQ(none[0].proposed, current.position_tol_m);
   EXPECT_NE(ThresholdsMarkdown(p).find("| `bullet_position_tol_m` |"), std::string::npos);
+}
+
+TEST(Tracking, ThresholdSamplesPoolAcrossRunsAsTheReportsDo) {
+  // two runs: samples 0..0.05 m and 0.051..0.1 m pooled give the same proposal as both reports
+  TrackingReport a, b;
+  for (int i = 0; i <= 100; ++i) {
+    TrackingSample s;
+    s.error.lateral = 0.001 * i;
+    (i <= 50 ? a : b).samples.push_back(s);
+  }
+  b.plans.push_back({0.0, true, true, 0.0, 0.0, 0.1, 0.01});
+  ThresholdSamples pooled = CollectThresholdSamples(a);
+  pooled.Append(CollectThresholdSamples(b));
+  EXPECT_EQ(pooled.position_m.size(), 101u);
+  EXPECT_EQ(pooled.bullet_position_m.size(), 1u);
+  const planner::DrivabilityOptions current;
+  const auto from_pool = ProposeThresholds(pooled, current);
+  const auto from_runs = ProposeThresholds({a, b}, current);
+  ASSERT_EQ(from_pool.size(), from_runs.size());
+  for (std::size_t i = 0; i < from_pool.size(); ++i) {
+    EXPECT_EQ(from_pool[i].proposed, from_runs[i].proposed) << from_pool[i].field;
+  }
+  EXPECT_NEAR(from_pool[0].measured, 0.099, 1e-12);
 }
 
 }  // namespace
