@@ -178,12 +178,10 @@ TrackingReport ComputeTracking(const RunLog& log) {
       const double t = log.plans[k].t;
       while (e < log.ego.size() && log.ego[e].state.t < t - 1e-9) ++e;
       if (e == log.ego.size()) break;
-      // the latest plan made strictly before t_k (plans are in time order)
-      std::size_t j = k - 1;
-      while (j > 0 && log.plans[j].t >= t - 1e-9) --j;
-      if (log.plans[j].t >= t - 1e-9 || log.plans[j].result.trajectory.empty()) continue;
+      // the latest plan made strictly before t_k: plans are in increasing time order
+      if (log.plans[k - 1].result.trajectory.empty()) continue;
       states.push_back(log.ego[e].state);
-      plan_of.push_back(j);
+      plan_of.push_back(k - 1);
     }
     const world::Intersection intersection = MakeIntersection(log.scenario);
     const std::vector<TurnPhase> phases =

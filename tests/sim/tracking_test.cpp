@@ -147,6 +147,27 @@ TEST(Tracking, KnownOffsetsGiveSignedErrorsOfTheControllerConvention) {
   EXPECT_GT(e.speed, 0.0);         // slower: positive (reference speed - speed)
 }
 
+TEST(Tracking, EachSampleComparesWithThePlanMadeBeforeIt) {
+  // the car drives plan A exactly; the planner issues A at t = 0 and from t = 0.1 s on a plan B
+  // 1 m to the right of A: the sample at 0.1 s compares with A (0), later ones with B (car 1 m
+  // left of it, +1 m)
+  const Scenario sc = DefaultScenario();
+  const Trajectory a = NominalTurn(sc, 6.0);
+  Trajectory b = a;
+  for (auto& q : b.points) q.position = q.position - Vec2{-std::sin(q.yaw), std::cos(q.yaw)};
+  RunLog log = ExactLog(sc, a);
+  log.plans.resize(4);
+  for (std::size_t k = 1; k < log.plans.size(); ++k) log.plans[k].result.trajectory = b;
+  const TrackingReport r = ComputeTracking(log);
+  ASSERT_EQ(r.samples.size(), 3u);
+  EXPECT_NEAR(r.samples[0].t, 0.1, 1e-9);
+  EXPECT_NEAR(r.samples[0].plan_t, 0.0, 1e-9);
+  EXPECT_NEAR(r.samples[0].error.lateral, 0.0, 1e-9);
+  EXPECT_NEAR(r.samples[1].plan_t, 0.1, 1e-9);
+  EXPECT_NEAR(r.samples[1].error.lateral, 1.0, 1e-9);
+  EXPECT_NEAR(r.samples[2].error.lateral, 1.0, 1e-9);
+}
+
 TEST(Tracking, PhasesFollowTheFrontAndRearBumpersThroughTheBox) {
   const vehicles::VehicleParams vp;  // length 4.8 m, rear overhang 1.0 m: front 3.8 m ahead
   std::vector<VehicleState> s(5);
