@@ -28,5 +28,7 @@ void AddRunCommands(CLI::App& app, Action& action);
 void AddDataCommands(CLI::App& app, Action& action);
 /// study, study merge (app/study_commands.cpp).
 void AddStudyCommands(CLI::App& app, Action& action);
+/// score RUN_DIR (app/score_commands.cpp).
+void AddScoreCommands(CLI::App& app, Action& action);
 
 }  // namespace turnlab::app
