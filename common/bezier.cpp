@@ -7,13 +7,6 @@
 
 namespace turnlab {
 
-double Binomial(int n, int k) {
-  if (k < 0 || k > n) return 0.0;
-  double c = 1.0;
-  for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
-  return c;
-}
-
 double Bernstein(int n, int k, double tau) {
   if (k < 0 || k > n) return 0.0;
   return Binomial(n, k) * std::pow(1.0 - tau, n - k) * std::pow(tau, k);

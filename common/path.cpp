@@ -44,17 +44,36 @@ Path Path::FromCurve(const std::function<Vec2(double)>& f, int samples,
   std::vector<Vec2> vertices;
   vertices.reserve(samples + 1);
   for (int i = 0; i <= samples; ++i) vertices.push_back(f(static_cast<double>(i) / samples));
-  Path path = FromPolyline(vertices);
-  if (derivs) {
-    for (int i = 0; i <= samples; ++i) {
-      const auto [d1, d2] = derivs(static_cast<double>(i) / samples);
-      const double n = Norm(d1);
-      if (n <= 0.0) continue;
-      path.points_[i].heading = std::atan2(d1.y, d1.x);
-      path.points_[i].curvature = Cross(d1, d2) / (n * n * n);
+  if (!derivs) return FromPolyline(vertices);
+  // stations as FromPolyline; heading and curvature from the exact derivatives, the chord
+  // estimates of FromPolyline only where f' vanishes (so no atan2 is computed twice)
+  const std::size_t n = vertices.size();
+  std::vector<PathPoint> pts(n);
+  double s = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) s += Distance(vertices[i], vertices[i - 1]);
+    pts[i].position = vertices[i];
+    pts[i].s = s;
+  }
+  const auto chord_heading = [&](std::size_t i) {
+    const Vec2 d = vertices[i + 1 == n ? i : i + 1] - vertices[i == 0 ? 0 : i - 1];
+    return std::atan2(d.y, d.x);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [d1, d2] = derivs(static_cast<double>(i) / samples);
+    const double norm = Norm(d1);
+    if (!(norm <= 0.0)) {
+      pts[i].heading = std::atan2(d1.y, d1.x);
+      pts[i].curvature = Cross(d1, d2) / (norm * norm * norm);
+    } else {
+      const std::size_t a = i == 0 ? 0 : i - 1;
+      const std::size_t b = i + 1 == n ? i : i + 1;
+      const double ds = pts[b].s - pts[a].s;
+      pts[i].heading = chord_heading(i);
+      pts[i].curvature = ds > 0.0 ? AngleDiff(chord_heading(b), chord_heading(a)) / ds : 0.0;
     }
   }
-  return path;
+  return Path(std::move(pts));
 }
 
 std::size_t Path::SegmentIndex(double s) const {

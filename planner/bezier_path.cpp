@@ -43,7 +43,10 @@ const char* ToString(PathMethod m) {
   return "?";
 }
 
-std::vector<double> BezierEnergyMatrix(int n, double w1, double w2, double w3) {
+namespace {
+
+// BezierEnergyMatrix without the cache.
+std::vector<double> ComputeBezierEnergyMatrix(int n, double w1, double w2, double w3) {
   const int np = n + 1;
   std::vector<double> q(np * np, 0.0);
   const std::array<double, 3> w{w1, w2, w3};
@@ -73,13 +76,33 @@ std::vector<double> BezierEnergyMatrix(int n, double w1, double w2, double w3) {
   return q;
 }
 
+}  // namespace
+
+std::vector<double> BezierEnergyMatrix(int n, double w1, double w2, double w3) {
+  // the planner asks for the same two matrices every call: keep the last few per thread
+  struct Entry {
+    int n;
+    double w1, w2, w3;
+    std::vector<double> q;
+  };
+  thread_local std::vector<Entry> cache;
+  for (const Entry& e : cache) {
+    if (e.n == n && e.w1 == w1 && e.w2 == w2 && e.w3 == w3) return e.q;
+  }
+  std::vector<double> q = ComputeBezierEnergyMatrix(n, w1, w2, w3);
+  if (cache.size() >= 8) cache.erase(cache.begin());
+  cache.push_back({n, w1, w2, w3, q});
+  return q;
+}
+
 namespace {
 
 // Small matrices with a fixed maximum size (no heap allocation in the inner loops).
 using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
 using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
 
-double Energy(const std::vector<double>& q, const std::vector<Vec2>& p) {
+template <class Points>
+double Energy(const std::vector<double>& q, const Points& p) {
   const int np = static_cast<int>(p.size());
   double j = 0.0;
   for (int k = 0; k < np; ++k) {
@@ -295,6 +318,11 @@ double BezierEnergy(const BezierCurve& curve, double w1, double w2, double w3) {
 namespace internal {
 
 BezierCurve ApproachProblem::Curve(const double* z) const {
+  const std::array<Vec2, 5> c = Controls(z);
+  return BezierCurve{{c.begin(), c.end()}};
+}
+
+std::array<Vec2, 5> ApproachProblem::Controls(const double* z) const {
   const double mu = z[0];
   Vec2 p2;
   double lambda;
@@ -305,12 +333,12 @@ BezierCurve ApproachProblem::Curve(const double* z) const {
     p2 = Vec2{z[1], z[2]};
     lambda = z[3];
   }
-  return BezierCurve{{p0, p0 + h0 * mu, p2, pc - u * lambda, pc}};
+  return {p0, p0 + h0 * mu, p2, pc - u * lambda, pc};
 }
 
 double ApproachObjective(const ApproachProblem& p, const double* z, double* grad) {
-  const BezierCurve c = p.Curve(z);
-  const double j = Energy(p.q, c.control);
+  const std::array<Vec2, 5> control = p.Controls(z);
+  const double j = Energy(p.q, control);
   if (grad) {
     // dJ/dz_i = 2 sum_kl Q_kl E_ik . P_l
     std::array<std::array<Vec2, 5>, 4> e;
@@ -318,7 +346,7 @@ double ApproachObjective(const ApproachProblem& p, const double* z, double* grad
     for (int i = 0; i < p.num_vars(); ++i) {
       double g = 0.0;
       for (int k = 0; k < 5; ++k) {
-        for (int l = 0; l < 5; ++l) g += p.q[k * 5 + l] * Dot(e[i][k], c.control[l]);
+        for (int l = 0; l < 5; ++l) g += p.q[k * 5 + l] * Dot(e[i][k], control[l]);
       }
       grad[i] = 2.0 * g;
     }
@@ -329,17 +357,29 @@ double ApproachObjective(const ApproachProblem& p, const double* z, double* grad
 void ApproachCurvatureConstraints(const ApproachProblem& p, const double* z,
                                   const std::vector<double>& taus, double kappa_max, double* g,
                                   double* jac) {
-  const BezierCurve c = p.Curve(z);
+  ApproachCurvatureConstraints(p, z, QuarticDerivativeTable(taus), kappa_max, g, jac);
+}
+
+std::vector<QuarticDerivativeWeightsAt> QuarticDerivativeTable(const std::vector<double>& taus) {
+  std::vector<QuarticDerivativeWeightsAt> w(taus.size());
+  for (std::size_t t = 0; t < taus.size(); ++t) QuarticDerivativeWeights(taus[t], w[t].d1, w[t].d2);
+  return w;
+}
+
+void ApproachCurvatureConstraints(const ApproachProblem& p, const double* z,
+                                  const std::vector<QuarticDerivativeWeightsAt>& weights,
+                                  double kappa_max, double* g, double* jac) {
+  const std::array<Vec2, 5> control = p.Controls(z);
   std::array<std::array<Vec2, 5>, 4> e;
   ApproachJacobian(p, z, &e);
   const int nv = p.num_vars();
-  for (std::size_t t = 0; t < taus.size(); ++t) {
-    double d1[5], d2[5];
-    QuarticDerivativeWeights(taus[t], d1, d2);
+  for (std::size_t t = 0; t < weights.size(); ++t) {
+    const double* d1 = weights[t].d1;
+    const double* d2 = weights[t].d2;
     Vec2 b1, b2;
     for (int k = 0; k < 5; ++k) {
-      b1 += c.control[k] * d1[k];
-      b2 += c.control[k] * d2[k];
+      b1 += control[k] * d1[k];
+      b2 += control[k] * d2[k];
     }
     const double cr = Cross(b1, b2);
     const double n2 = SquaredNorm(b1);
@@ -368,6 +408,7 @@ namespace {
 struct NloptData {
   const internal::ApproachProblem* problem;
   std::vector<double> taus;
+  std::vector<internal::QuarticDerivativeWeightsAt> weights;  // at taus, computed once
   double kappa_max;
   double scale;  // objective scale
   int evaluations = 0;
@@ -386,7 +427,7 @@ double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
 void NloptConstraints(unsigned /*m*/, double* result, unsigned /*n*/, const double* x, double* grad,
                       void* data) {
   auto* d = static_cast<NloptData*>(data);
-  internal::ApproachCurvatureConstraints(*d->problem, x, d->taus, d->kappa_max, result, grad);
+  internal::ApproachCurvatureConstraints(*d->problem, x, d->weights, d->kappa_max, result, grad);
 }
 
 struct ApproachSolution {
@@ -400,9 +441,10 @@ ApproachSolution SolveWithNlopt(const internal::ApproachProblem& p, const std::v
                                 const std::vector<double>& ub, std::vector<double> start,
                                 double kappa_eff, const BezierPathOptions& o, int* evaluations) {
   const unsigned nv = static_cast<unsigned>(p.num_vars());
-  NloptData data{&p, {}, kappa_eff, 1.0};
+  NloptData data{&p, {}, {}, kappa_eff, 1.0};
   const int m = o.constraint_samples;
   for (int i = p.pinned_curvature ? 1 : 0; i <= m; ++i) data.taus.push_back(double(i) / m);
+  data.weights = internal::QuarticDerivativeTable(data.taus);
   for (unsigned i = 0; i < nv; ++i) start[i] = std::clamp(start[i], lb[i], ub[i]);
   data.scale = 1.0 / std::max(1e-9, internal::ApproachObjective(p, start.data(), nullptr));
   ApproachSolution sol;
@@ -436,8 +478,10 @@ ApproachSolution SolveWithNlopt(const internal::ApproachProblem& p, const std::v
 // gamma >= 0, found by enumerating the active sets of the two bounds (exact for this convex QP).
 // A = (E^T Q E) does not depend on alpha and is computed once; b and J(base) per alpha.
 struct ExitCandidate {
-  BezierCurve curve;
+  std::array<Vec2, 6> control;  // Q_0..Q_5 (valid when `found`)
+  bool found = false;
   double energy = std::numeric_limits<double>::infinity();
+  BezierCurve Curve() const { return BezierCurve{{control.begin(), control.end()}}; }
 };
 
 class ExitSolver {
@@ -476,7 +520,8 @@ class ExitSolver {
 
   ExitCandidate Solve(double alpha) const {
     const double sigma = 1.25 * kappa_c_ * alpha * alpha;
-    const std::vector<Vec2> base{pc_, pc_ + u_ * alpha, pc_ + u_ * alpha + m_ * sigma, d_, d_, d_};
+    const std::array<Vec2, 6> base{pc_, pc_ + u_ * alpha, pc_ + u_ * alpha + m_ * sigma, d_, d_,
+                                   d_};
     SmallVec b(3);
     for (int i = 0; i < 3; ++i) {
       double bi = 0.0;
@@ -509,9 +554,10 @@ class ExitSolver {
       if (mask == 0) break;  // the unconstrained minimiser is feasible: it is the optimum
     }
     if (best_z.size() == 3) {
-      best.curve.control = base;
+      best.found = true;
+      best.control = base;
       for (int i = 0; i < 3; ++i) {
-        for (int k = 0; k < 6; ++k) best.curve.control[k] += dirs_[i][k] * best_z(i);
+        for (int k = 0; k < 6; ++k) best.control[k] += dirs_[i][k] * best_z(i);
       }
     }
     return best;
@@ -678,10 +724,12 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
   // follow at a crossing speed.
   auto curvature_rate = [&](double a) {
     const ExitCandidate c = exit_solver.Solve(a);
-    if (c.curve.control.empty()) return std::numeric_limits<double>::infinity();
-    // |dkappa/ds| by differences of kappa over the arc length |B'| dtau
-    const std::vector<Vec2> d1 = c.curve.Derivative(1).PowerCoefficients();
-    const std::vector<Vec2> d2 = c.curve.Derivative(2).PowerCoefficients();
+    if (!c.found) return std::numeric_limits<double>::infinity();
+    // |dkappa/ds| by differences of kappa over the arc length |B'| dtau (fixed-size power basis:
+    // the same numbers as BezierCurve::Derivative + PowerCoefficients, without allocation)
+    const std::array<Vec2, 5> b1 = DerivativeControl(c.control);
+    const std::array<Vec2, 5> d1 = PowerCoefficients(b1);
+    const std::array<Vec2, 4> d2 = PowerCoefficients(DerivativeControl(b1));
     constexpr int kN = 20;
     double worst = 0.0, k_prev = 0.0;
     for (int i = 0; i <= kN; ++i) {
@@ -698,12 +746,12 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
   const double alpha =
       MinimiseScalar(curvature_rate, std::max(beta_min, 0.1 * exit_chord), exit_chord, 6, 12);
   const ExitCandidate ex = exit_solver.Solve(alpha);
-  if (ex.curve.control.empty()) {
+  if (!ex.found) {
     res.status = PathStatus::kInfeasible;
     res.message = "no exit segment found";
     return res;
   }
-  res.exit = ex.curve;
+  res.exit = ex.Curve();
   res.exit_max_curvature = ScanCurvature(res.exit, o.check_samples).max_abs;
   res.max_curvature = std::max(res.approach_max_curvature, res.exit_max_curvature);
 

@@ -36,6 +36,7 @@
 // enumerating the active sets of the two bounds; alpha by a 1-D golden-section search.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -145,6 +146,8 @@ struct ApproachProblem {
   std::optional<double> pinned_curvature;
   std::vector<double> q;  // BezierEnergyMatrix(4, ...)
   int num_vars() const { return pinned_curvature ? 3 : 4; }
+  /// P_0..P_4 for z (no allocation; Curve wraps them).
+  std::array<Vec2, 5> Controls(const double* z) const;
   BezierCurve Curve(const double* z) const;
 };
 /// J(z); when grad is non-null writes dJ/dz (num_vars entries).
@@ -154,6 +157,16 @@ double ApproachObjective(const ApproachProblem& p, const double* z, double* grad
 void ApproachCurvatureConstraints(const ApproachProblem& p, const double* z,
                                   const std::vector<double>& taus, double kappa_max, double* g,
                                   double* jac);
+/// B' = sum_k d1[k] P_k and B'' = sum_k d2[k] P_k of a quartic at one tau.
+struct QuarticDerivativeWeightsAt {
+  double d1[5], d2[5];
+};
+/// The weights at each of `taus` (computed once for an optimiser's fixed constraint grid).
+std::vector<QuarticDerivativeWeightsAt> QuarticDerivativeTable(const std::vector<double>& taus);
+/// As above, with the weights of the constraint grid precomputed (identical results).
+void ApproachCurvatureConstraints(const ApproachProblem& p, const double* z,
+                                  const std::vector<QuarticDerivativeWeightsAt>& weights,
+                                  double kappa_max, double* g, double* jac);
 
 }  // namespace internal
 }  // namespace turnlab::planner

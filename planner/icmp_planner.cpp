@@ -52,16 +52,38 @@ double Bound(double x, double lo, double hi) { return std::min(std::max(x, lo), 
 // r / L [1/(m s)] (dkappa/ddelta >= 1/L), i.e. v |dkappa/ds| <= r / L. That bound reads
 // v^2 kappa_eff <= a_lat with kappa_eff = a_lat (L dkappa/ds / r)^2, so the speed planner's
 // lateral check enforces both limits through kappa_eff = max(|kappa|, that).
+// Path::CurvatureAt for non-decreasing stations: the segment is walked forward instead of
+// searched (the same interpolation, so the same numbers).
+class CurvatureCursor {
+ public:
+  explicit CurvatureCursor(const Path& path) : path_(path), pts_(path.points()) {}
+  double At(double s) {
+    if (pts_.size() < 2) return path_.CurvatureAt(s);
+    while (seg_ + 2 < pts_.size() && pts_[seg_ + 1].s <= s) ++seg_;
+    const PathPoint& a = pts_[seg_];
+    const PathPoint& b = pts_[seg_ + 1];
+    const double ds = b.s - a.s;
+    const double u = ds > 0.0 ? std::clamp((s - a.s) / ds, 0.0, 1.0) : 0.0;
+    return a.curvature + (b.curvature - a.curvature) * u;
+  }
+
+ private:
+  const Path& path_;
+  const std::vector<PathPoint>& pts_;
+  std::size_t seg_ = 0;
+};
+
 CurvatureTable EffectiveCurvature(const Path& path, double s_begin, double s_end, double a_lat,
                                   double steer_rate, double wheelbase) {
   CurvatureTable t = CurvatureTable::FromPath(path, s_begin, s_end);
   const std::size_t n = t.s.size();
   if (n < 2 || steer_rate <= 0.0) return t;
   constexpr double kHalfWindow = 0.5;  // [m] curvature rate by central differences over 1 m
+  CurvatureCursor behind(path), ahead(path);
   for (std::size_t i = 0; i < n; ++i) {
     const double s = s_begin + t.s[i];
-    const double k0 = path.CurvatureAt(s - kHalfWindow);
-    const double k1 = path.CurvatureAt(s + kHalfWindow);
+    const double k0 = behind.At(s - kHalfWindow);
+    const double k1 = ahead.At(s + kHalfWindow);
     const double rate = wheelbase * std::abs(k1 - k0) / (2.0 * kHalfWindow) / steer_rate;
     t.abs_kappa[i] = std::max(t.abs_kappa[i], a_lat * rate * rate);
   }
@@ -142,11 +164,28 @@ struct IcmpPlanner::Impl {
     const double w = x.params().lane_width_m;
     std::vector<LaneCrossing> out(lanes.size());
     const double reach = vehicle.length_m + 1.0;
+    const std::vector<PathPoint>& pts = path.points();
+    std::size_t seg = 0;  // Path::At's segment of s, walked forward as s increases
     for (double s = s_from; s <= path.length(); s += kSweepStep) {
-      const PathPoint p = path.At(s);
+      // Path::At(s), position first: the heading only for samples near the box
+      PathPoint p;
+      double u = 0.0;
+      if (pts.size() < 2) {
+        p = path.At(s);
+      } else {
+        while (seg + 2 < pts.size() && pts[seg + 1].s <= s) ++seg;
+        const PathPoint& a = pts[seg];
+        const PathPoint& b = pts[seg + 1];
+        const double ds = b.s - a.s;
+        u = ds > 0.0 ? std::clamp((s - a.s) / ds, 0.0, 1.0) : 0.0;
+        p.position = a.position + (b.position - a.position) * u;
+      }
       if (p.position.y < -x.box_half() - reach || p.position.y > x.box_half() + reach ||
           p.position.x > x.box_half() + reach || p.position.x < -x.box_half() - reach) {
         continue;
+      }
+      if (pts.size() >= 2) {
+        p.heading = pts[seg].heading + AngleDiff(pts[seg + 1].heading, pts[seg].heading) * u;
       }
       const Extent e =
           FootprintExtent({p.position, p.heading}, vehicle.box(), vehicle.rear_overhang_m);
@@ -301,8 +340,7 @@ struct IcmpPlanner::Impl {
     Attempt out;
     const auto& lanes = x.oncoming_lanes();
     const int j_id = j >= 0 ? snap.vehicles[j].id : 0;
-    const TrafficPrediction pred = PredictTraffic(snap, opt.prediction_idm, j_id,
-                                                  opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
+    const TrafficPrediction pred = Predict(snap, j_id);
     // conflict points
     std::vector<Vec2> pcs;
     std::vector<double> ds;
@@ -355,8 +393,9 @@ struct IcmpPlanner::Impl {
 
     // path, stations and speed problem per conflict point
     struct Option {
-      BuiltPath path;
-      std::vector<LaneCrossing> lanes;
+      // into this cycle's path cache (std::map nodes stay put while it grows)
+      const BuiltPath* path = nullptr;
+      const std::vector<LaneCrossing>* lanes = nullptr;
       SpeedProblem problem;
       double t_p = kInf, t_f = 0.0, d = 0.0;
       bool ok = false;
@@ -388,18 +427,18 @@ struct IcmpPlanner::Impl {
         cached =
             path_cache.emplace(key, std::make_pair(std::move(built), std::move(crossings))).first;
       }
-      o.path = cached->second.first;
-      if (!o.path.ok) {
-        o.reason = o.path.reason;
+      o.path = &cached->second.first;
+      if (!o.path->ok) {
+        o.reason = o.path->reason;
         continue;
       }
-      o.lanes = cached->second.second;
-      const double lp = o.path.conflict_s;
+      o.lanes = &cached->second.second;
+      const double lp = o.path->conflict_s;
       // T_f: obstacles' rear clears their zone + t_PET before the ego enters their lane
       double t_f = 0.0;
       for (const int oi : obstacles) {
         const OncomingObservation& ob = snap.vehicles[oi];
-        const LaneCrossing& c = o.lanes[ob.lane];
+        const LaneCrossing& c = (*o.lanes)[ob.lane];
         if (!c.crosses || cleared[ob.lane]) continue;
         const double t_clear = pred.TimeAtStation(oi, c.lane_out + ob.box.length) - snap.t;
         double bound = t_clear + opt.t_pet_min_s;
@@ -422,8 +461,8 @@ struct IcmpPlanner::Impl {
         continue;
       }
       // the end speed must suit the curvature at and just after P_c (the exit starts at it)
-      const CurvatureTable exit_start = Curvature(o.path.path, lp, lp + 3.0);
-      const double kappa_c = std::max(std::abs(o.path.path.CurvatureAt(lp)), exit_start.Max());
+      const CurvatureTable exit_start = Curvature(o.path->path, lp, lp + 3.0);
+      const double kappa_c = std::max(std::abs(o.path->path.CurvatureAt(lp)), exit_start.Max());
       SpeedProblem& p = o.problem;
       p.v0 = v0;
       p.a0 = Bound(a0, lim.a_min, lim.a_max);
@@ -432,7 +471,7 @@ struct IcmpPlanner::Impl {
       p.t_hi = t_hi;
       p.v_end_min = opt.v_c_min_mps;
       p.v_end_max = std::min(lim.v_max, kappa_c > 1e-9 ? std::sqrt(lim.a_lat_max / kappa_c) : kInf);
-      p.curvature = Curvature(o.path.path, 0.0, lp);
+      p.curvature = Curvature(o.path->path, 0.0, lp);
       o.ok = true;
     }
     std::vector<SpeedProblem> problems;
@@ -468,10 +507,10 @@ struct IcmpPlanner::Impl {
               [](const Solved& a, const Solved& b) { return a.r.cost < b.r.cost; });
     for (Solved& s : solved) {
       Option& o = options[s.k];
-      const double lp = o.path.conflict_s;
+      const double lp = o.path->conflict_s;
       // an obstacle still in its lane when the ego would enter it: arrive later, and retry
       for (int repair = 0; repair < 3; ++repair) {
-        const double late = ObstacleLateness(snap, pred, s.r, o.lanes, obstacles, cleared);
+        const double late = ObstacleLateness(snap, pred, s.r, *o.lanes, obstacles, cleared);
         if (late <= 0.0) break;
         o.problem.t_lo = std::max(o.problem.t_lo, s.r.t_e + late + 0.1);
         if (!(o.problem.t_lo < o.problem.t_hi)) break;
@@ -491,22 +530,22 @@ struct IcmpPlanner::Impl {
       }
       SpeedPlan plan;
       plan.Append(s.r.profile);
-      const double exit_len = x.exit_line_s() > 0 ? o.path.path.length() - lp : 0.0;
+      const double exit_len = x.exit_line_s() > 0 ? o.path->path.length() - lp : 0.0;
       const SpeedPlanResult exit =
           PlanExitSpeed(s.r.v_end, exit_len, opt.exit_speed_mps,
-                        Curvature(o.path.path, lp, o.path.path.length()), opt.speed.limits);
+                        Curvature(o.path->path, lp, o.path->path.length()), opt.speed.limits);
       if (exit.status != SpeedStatus::kOk) {
         if (first_reason.empty()) first_reason = "exit speed: " + exit.message;
         continue;
       }
       for (const Quintic& q : exit.plan.pieces) plan.Append(q);
-      Trajectory traj = SampleTrajectory(plan, o.path.path, snap.t, kPlanDt, 1.0);
-      while (traj.points.size() > 2 && traj.points.back().s > o.path.path.length() - 1.0) {
+      Trajectory traj = SampleTrajectory(plan, o.path->path, snap.t, kPlanDt, 1.0);
+      while (traj.points.size() > 2 && traj.points.back().s > o.path->path.length() - 1.0) {
         traj.points.pop_back();
       }
       // s-t constraints at the lanes' stations
       std::string why =
-          clearing ? "" : CheckOrder(snap, pred, traj, o.lanes, obstacles, later, j, cleared);
+          clearing ? "" : CheckOrder(snap, pred, traj, *o.lanes, obstacles, later, j, cleared);
       if (why.empty()) why = CheckDrivable(traj);
       if (why.empty() && !clearing) why = CheckTtc(snap, pred, traj);
       if (!why.empty()) {
@@ -515,7 +554,7 @@ struct IcmpPlanner::Impl {
       }
       out.feasible = true;
       if (j >= 0) {
-        const LaneCrossing& cj = o.lanes[snap.vehicles[j].lane];
+        const LaneCrossing& cj = (*o.lanes)[snap.vehicles[j].lane];
         out.t_clear_j = cj.crosses ? TimeAt(traj, cj.ego_out) : snap.t;
       }
       out.trajectory = std::move(traj);
@@ -536,6 +575,19 @@ struct IcmpPlanner::Impl {
       out.t_f = options.front().t_f;
     }
     return out;
+  }
+
+  // the prediction with `yielding_id` (0: none) yielding at H until the horizon: the one with no
+  // yielding vehicle is made once per cycle, each candidate re-simulates only its own lane
+  std::optional<TrafficPrediction> free_prediction;
+  TrafficPrediction Predict(const PlanningSnapshot& snap, int yielding_id) {
+    if (!free_prediction) {
+      free_prediction = PredictTraffic(snap, opt.prediction_idm, 0, opt.threshold_h_mps2, kInf,
+                                       opt.t_max_s + 5.0);
+    }
+    if (yielding_id == 0) return *free_prediction;
+    return RepredictWithYield(*free_prediction, snap, opt.prediction_idm, yielding_id,
+                              opt.threshold_h_mps2, kInf);
   }
 
   CurvatureTable Curvature(const Path& path, double s_begin, double s_end) const {
@@ -597,10 +649,10 @@ struct IcmpPlanner::Impl {
                        const std::vector<int>& later, const std::vector<bool>& cleared) const {
     double early = 0.0;
     const int j_lane = j >= 0 ? snap.vehicles[j].lane : -1;
-    const double lp = o.path.conflict_s;
+    const double lp = o.path->conflict_s;
     for (const int wi : later) {
       const OncomingObservation& w = snap.vehicles[wi];
-      const LaneCrossing& c = o.lanes[w.lane];
+      const LaneCrossing& c = (*o.lanes)[w.lane];
       if (w.lane == j_lane || !c.crosses || cleared[w.lane]) continue;
       const double t_arrive = std::max(c.lane_in - w.s, 0.0) / std::max(w.state.speed, 0.1);
       const double t_out = r.t_e + std::max(c.ego_out - lp, 0.0) / std::max(r.v_end, 0.5);
@@ -734,6 +786,7 @@ struct IcmpPlanner::Impl {
   PlanResult Plan(const PlanningSnapshot& snap) {
     PlanResult result;
     path_cache.clear();
+    free_prediction.reset();
     const Path& nominal = x.nominal_path();
     const double s_lo = last_s < 0.0 ? -1e300 : last_s - 5.0;
     const double s_hi = last_s < 0.0 ? 1e300 : last_s + 20.0;
@@ -862,8 +915,7 @@ struct IcmpPlanner::Impl {
           if (i == j) continue;
           (committed[i] || arrival[i] < arrival[j] ? obstacles : later).push_back(i);
         }
-        const TrafficPrediction pred = PredictTraffic(
-            snap, opt.prediction_idm, last_coop, opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
+        const TrafficPrediction pred = Predict(snap, last_coop);
         Trajectory rest = last_plan;
         rest.points.erase(
             std::remove_if(rest.points.begin(), rest.points.end(),

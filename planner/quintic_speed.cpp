@@ -635,13 +635,15 @@ SpeedResult SolveSpeed(const SpeedProblem& p, const SpeedNormalisation& norm,
   const unsigned nv = (data.opt_t ? 1 : 0) + (data.opt_v ? 1 : 0);
   // COBYLA only where a constraint binds: when none is active at the 1-D optimum, for each T_e
   // the best v_end is v*(T_e) and the 1-D search along it already found the optimum
-  const double margin =
-      CheckQuintic(FitQuintic(p.v0, p.a0, p.length, T_best, v_best), p, o.limits, false)
-          .bounds_score;
   // the window bounds are handled exactly by the 1-D search (clamped v* is the best v_end in the
-  // window, the T_e bracket ends at the window); the other bounds need COBYLA when active
-  const bool active = hit_infeasible || margin > -o.active_margin;
-  if (o.polish && nv > 0 && active) {
+  // window, the T_e bracket ends at the window); the other bounds need COBYLA when active (the
+  // margin check is only needed, and only made, when polishing is on)
+  const auto active = [&] {
+    return hit_infeasible ||
+           CheckQuintic(FitQuintic(p.v0, p.a0, p.length, T_best, v_best), p, o.limits, false)
+                   .bounds_score > -o.active_margin;
+  };
+  if (o.polish && nv > 0 && active()) {
     std::vector<double> x, lb, ub, step;
     const double dt = times.size() > 1 ? times[1] - times[0] : 0.0;
     if (data.opt_t) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -93,6 +94,40 @@ TEST(Bezier, ToPathCarriesExactHeadingAndCurvature) {
   }
   EXPECT_NEAR(path.points().front().heading, 0.0, 1e-12);
   EXPECT_NEAR(path.points().back().heading, kPi / 2, 1e-12);
+}
+
+TEST(Bezier, FixedSizeFormsEqualTheCurveMethodsBitForBit) {
+  // the array forms used in the planner's inner loops must not change a single result
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-30.0, 30.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::array<Vec2, 6> p;
+    for (Vec2& q : p) q = {u(rng), u(rng)};
+    const BezierCurve c{{p.begin(), p.end()}};
+    const std::array<Vec2, 5> d1 = DerivativeControl(p);
+    const BezierCurve cd1 = c.Derivative(1);
+    const BezierCurve cd2 = c.Derivative(2);
+    for (int k = 0; k < 5; ++k) EXPECT_EQ(d1[k], cd1.control[k]);
+    const std::array<Vec2, 4> d2 = DerivativeControl(d1);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(d2[k], cd2.control[k]);
+    const std::array<Vec2, 6> pc = PowerCoefficients(p);
+    const std::vector<Vec2> pv = c.PowerCoefficients();
+    for (int k = 0; k < 6; ++k) EXPECT_EQ(pc[k], pv[k]);
+    const std::array<Vec2, 4> p2 = PowerCoefficients(d2);
+    const std::vector<Vec2> p2v = cd2.PowerCoefficients();
+    for (double tau : {0.0, 0.05, 0.37, 0.5, 0.999, 1.0}) {
+      EXPECT_EQ(EvaluatePower(pc, tau), EvaluatePower(pv, tau));
+      EXPECT_EQ(EvaluatePower(p2, tau), EvaluatePower(p2v, tau));
+    }
+  }
+}
+
+TEST(Bezier, BinomialKnownValues) {
+  EXPECT_EQ(Binomial(5, 2), 10.0);
+  EXPECT_EQ(Binomial(8, 4), 70.0);
+  EXPECT_EQ(Binomial(4, 0), 1.0);
+  EXPECT_EQ(Binomial(4, 5), 0.0);
+  EXPECT_EQ(Binomial(4, -1), 0.0);
 }
 
 }  // namespace

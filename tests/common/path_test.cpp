@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "common/angles.h"
 #include "common/trajectory.h"
@@ -85,6 +86,42 @@ TEST(Angles, WrapAngleIsInHalfOpenInterval) {
   EXPECT_NEAR(WrapAngle(3 * kPi + 0.1), -kPi + 0.1, 1e-12);
   EXPECT_NEAR(WrapAngle(-7.0), -7.0 + 2 * kPi, 1e-12);
   EXPECT_NEAR(AngleDiff(0.1, 2 * kPi - 0.1), 0.2, 1e-12);
+}
+
+TEST(Path, FromCurveTakesChordStationsAndDerivativeHeadings) {
+  // stations are those of the polyline through the samples; heading and curvature are the exact
+  // atan2(f') and Cross(f', f'') / |f'|^3 at every sample (bit for bit)
+  const auto f = [](double u) { return Vec2{10.0 * u, 4.0 * u * u - 3.0 * u * u * u}; };
+  const auto d = [](double u) {
+    return std::pair<Vec2, Vec2>{{10.0, 8.0 * u - 9.0 * u * u}, {0.0, 8.0 - 18.0 * u}};
+  };
+  const int n = 17;
+  const Path path = Path::FromCurve(f, n, d);
+  std::vector<Vec2> vertices;
+  for (int i = 0; i <= n; ++i) vertices.push_back(f(static_cast<double>(i) / n));
+  const Path poly = Path::FromPolyline(vertices);
+  ASSERT_EQ(path.points().size(), poly.points().size());
+  for (int i = 0; i <= n; ++i) {
+    const PathPoint& p = path.points()[i];
+    EXPECT_EQ(p.position, poly.points()[i].position);
+    EXPECT_EQ(p.s, poly.points()[i].s);
+    const auto [d1, d2] = d(static_cast<double>(i) / n);
+    const double norm = Norm(d1);
+    EXPECT_EQ(p.heading, std::atan2(d1.y, d1.x));
+    EXPECT_EQ(p.curvature, Cross(d1, d2) / (norm * norm * norm));
+  }
+}
+
+TEST(Path, FromCurveUsesChordsWhereTheDerivativeVanishes) {
+  // f(u) = (u^2, 0): f'(0) = 0, so the first sample takes the polyline's heading and curvature
+  const auto f = [](double u) { return Vec2{u * u, 0.0}; };
+  const auto d = [](double u) { return std::pair<Vec2, Vec2>{{2.0 * u, 0.0}, {2.0, 0.0}}; };
+  const Path path = Path::FromCurve(f, 4, d);
+  const Path poly = Path::FromPolyline({f(0.0), f(0.25), f(0.5), f(0.75), f(1.0)});
+  EXPECT_EQ(path.points()[0].heading, poly.points()[0].heading);
+  EXPECT_EQ(path.points()[0].curvature, poly.points()[0].curvature);
+  EXPECT_EQ(path.points()[0].heading, 0.0);
+  EXPECT_EQ(path.points()[2].curvature, 0.0);
 }
 
 }  // namespace

@@ -240,5 +240,38 @@ TEST(BezierPath, RejectsInvalidInput) {
   EXPECT_EQ(PlanBezierPath(q).status, PathStatus::kInfeasible);
 }
 
+TEST(BezierPath, PrecomputedConstraintWeightsGiveIdenticalConstraints) {
+  BezierPathRequest r = LeftTurn();
+  r.initial_curvature = 0.05;
+  const internal::ApproachProblem p = Problem(r, BezierPathOptions{});
+  const std::vector<double> z{4.0, 6.0, 5.0};
+  std::vector<double> taus;
+  for (int i = 1; i <= 16; ++i) taus.push_back(i / 16.0);
+  std::vector<double> g1(taus.size()), g2(taus.size()), j1(taus.size() * 3), j2(taus.size() * 3);
+  internal::ApproachCurvatureConstraints(p, z.data(), taus, 0.2, g1.data(), j1.data());
+  internal::ApproachCurvatureConstraints(p, z.data(), internal::QuarticDerivativeTable(taus), 0.2,
+                                         g2.data(), j2.data());
+  EXPECT_EQ(g1, g2);
+  EXPECT_EQ(j1, j2);
+}
+
+TEST(BezierPath, EnergyMatrixIsLinearInTheWeightsWhateverWasAskedBefore) {
+  // the matrices are cached per (degree, weights): asking in any order must give each its own
+  for (int n : {4, 5, 4}) {
+    const std::vector<double> q = BezierEnergyMatrix(n, 1.0, 2.0, 3.0);
+    const std::vector<double> a = BezierEnergyMatrix(n, 1.0, 0.0, 0.0);
+    const std::vector<double> b = BezierEnergyMatrix(n, 0.0, 1.0, 0.0);
+    const std::vector<double> c = BezierEnergyMatrix(n, 0.0, 0.0, 1.0);
+    ASSERT_EQ(q.size(), static_cast<std::size_t>((n + 1) * (n + 1)));
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      EXPECT_NEAR(q[i], a[i] + 2.0 * b[i] + 3.0 * c[i], 1e-9 * (1.0 + std::abs(q[i])));
+    }
+  }
+  // int_0^1 |B'|^2 of the straight quartic from (0,0) to (4,0) with even control points: B' = 4
+  const BezierCurve line{{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {4, 0}}};
+  EXPECT_NEAR(BezierEnergy(line, 1.0, 0.0, 0.0), 16.0, 1e-12);
+  EXPECT_NEAR(BezierEnergy(line, 0.0, 1.0, 1.0), 0.0, 1e-10);  // sums of terms ~1e3
+}
+
 }  // namespace
 }  // namespace turnlab::planner
