@@ -138,6 +138,13 @@ std::vector<std::pair<std::string, double>> TrackingReport::Columns() const {
   out.emplace_back("drivability_kinematic_only", drivability.kinematic_only);
   out.emplace_back("drivability_bullet_only", drivability.bullet_only);
   out.emplace_back("drivability_both_fail", drivability.both_fail);
+  const ThresholdSamples t = CollectThresholdSamples(*this);
+  auto largest = [](const std::vector<double>& v) {
+    return v.empty() ? kNaN : *std::max_element(v.begin(), v.end());
+  };
+  out.emplace_back("position_max_m", largest(t.position_m));
+  out.emplace_back("bullet_position_max_m", largest(t.bullet_position_m));
+  out.emplace_back("bullet_heading_max_rad", largest(t.bullet_heading_rad));
   return out;
 }
 
@@ -267,6 +274,25 @@ ThresholdSamples CollectThresholdSamples(const TrackingReport& r) {
     if (!p.kinematic_passed) continue;
     t.bullet_position_m.push_back(p.bullet_position_m);
     t.bullet_heading_rad.push_back(p.bullet_heading_rad);
+  }
+  return t;
+}
+
+ThresholdSamples RunMaximaSamples(
+    const std::vector<std::vector<std::pair<std::string, double>>>& runs) {
+  ThresholdSamples t;
+  const std::pair<const char*, std::vector<double>*> fields[] = {
+      {"position_max_m", &t.position_m},
+      {"heading_max_rad", &t.heading_rad},
+      {"speed_max_mps", &t.speed_mps},
+      {"bullet_position_max_m", &t.bullet_position_m},
+      {"bullet_heading_max_rad", &t.bullet_heading_rad}};
+  for (const auto& row : runs) {
+    for (const auto& [name, value] : row) {
+      for (const auto& [field, into] : fields) {
+        if (name == field && std::isfinite(value)) into->push_back(value);
+      }
+    }
   }
   return t;
 }

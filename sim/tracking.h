@@ -116,7 +116,11 @@ struct TrackingReport {
   /// Flat, CSV-ready columns in a fixed order: samples, lateral_{rms,max,mean}_m,
   /// longitudinal_{rms,max,mean}_m, heading_{rms,max,mean}_rad, speed_{rms,max,mean}_mps, the same
   /// prefixed approach_, box_, exit_ (NaN statistics for a phase without samples), then
-  /// drivability_{checked,both_pass,kinematic_only,bullet_only,both_fail}.
+  /// drivability_{checked,both_pass,kinematic_only,bullet_only,both_fail}, then the run's largest
+  /// threshold inputs (NaN when none; a study can propose thresholds from them, see
+  /// RunMaximaSamples): position_max_m (largest |(lateral, longitudinal)|),
+  /// bullet_position_max_m and bullet_heading_max_rad (largest Bullet rollout errors of the
+  /// kinematic-passed plans).
   std::vector<std::pair<std::string, double>> Columns() const;
 };
 
@@ -175,6 +179,13 @@ struct ThresholdSamples {
 
 /// The values of one run's report (see ProposeThresholds).
 ThresholdSamples CollectThresholdSamples(const TrackingReport& report);
+
+/// Threshold inputs from per-run maxima, e.g. read back from a study's results.csv: one value
+/// per run in each field (position_max_m, heading_max_rad, speed_max_mps, bullet_position_max_m,
+/// bullet_heading_max_rad of Columns()), NaNs left out. Proposing from these gives the quantile
+/// of the runs' worst errors: more conservative than pooling every sample.
+ThresholdSamples RunMaximaSamples(
+    const std::vector<std::vector<std::pair<std::string, double>>>& runs);
 
 /// Proposes the thresholds of planner::DrivabilityOptions from pooled measured values (the
 /// fields of ThresholdSamples, in the order position_tol_m, heading_tol_rad, speed_tol_mps,

@@ -287,7 +287,7 @@ TEST(Tracking, ColumnsHaveTheFixedNamesAndValues) {
   const Scenario sc = DefaultScenario();
   const TrackingReport r = ComputeTracking(ExactLog(sc, NominalTurn(sc, 6.0), 0.3));
   const auto cols = r.Columns();
-  ASSERT_EQ(cols.size(), 4u * 13u + 5u);
+  ASSERT_EQ(cols.size(), 4u * 13u + 5u + 3u);
   EXPECT_EQ(cols[0].first, "samples");
   EXPECT_EQ(cols[1].first, "lateral_rms_m");
   EXPECT_NEAR(cols[1].second, 0.3, 1e-9);
@@ -299,7 +299,30 @@ TEST(Tracking, ColumnsHaveTheFixedNamesAndValues) {
   EXPECT_EQ(cols[14].first, "approach_lateral_rms_m");
   EXPECT_EQ(cols[27].first, "box_lateral_rms_m");
   EXPECT_EQ(cols[40].first, "exit_lateral_rms_m");
-  EXPECT_EQ(cols.back().first, "drivability_both_fail");
+  EXPECT_EQ(cols[56].first, "drivability_both_fail");
+  EXPECT_EQ(cols[57].first, "position_max_m");
+  EXPECT_NEAR(cols[57].second, 0.3, 1e-9);
+  EXPECT_EQ(cols.back().first, "bullet_heading_max_rad");
+  EXPECT_TRUE(std::isnan(cols.back().second));  // no checked plans
+}
+
+TEST(Tracking, RunMaximaGiveOneThresholdInputPerRun) {
+  // three runs' columns: the quantile is taken over their worst errors, NaNs left out
+  std::vector<std::vector<std::pair<std::string, double>>> runs;
+  for (const double worst : {0.1, 0.2, 0.4}) {
+    TrackingReport r;
+    TrackingSample s;
+    s.error.lateral = worst;
+    r.samples = {s, TrackingSample{}};
+    runs.push_back(r.Columns());
+  }
+  const ThresholdSamples t = RunMaximaSamples(runs);
+  ASSERT_EQ(t.position_m.size(), 3u);
+  EXPECT_DOUBLE_EQ(t.position_m[2], 0.4);
+  EXPECT_TRUE(t.bullet_position_m.empty());
+  // median of the worst errors, no margin
+  EXPECT_NEAR(ProposeThresholds(t, planner::DrivabilityOptions{}, {0.5, 0.0})[0].proposed, 0.2,
+              1e-12);
 }
 
 TEST(Tracking, ProposedThresholdsAreTheQuantilePlusMargin) {
