@@ -352,14 +352,18 @@ std::vector<PredictionRecord> Predictions(const RunLog& log, const std::vector<V
     }
     return out;
   }
+  // no crossing: each committed driver at the last cycle up to its commitment that tried it
+  // (a vehicle that can no longer stop comfortably stops being a candidate, so the cycle at the
+  // commitment itself rarely tries it)
   for (const auto& [id, d] : drivers) {
     if (d->actual_time < 0.0) continue;
-    const PlanRecord* cycle = CycleAt(log, d->actual_time);
-    if (cycle == nullptr) continue;
-    const auto tried = TriedVehicles(cycle->result);
-    if (std::find(tried.begin(), tried.end(), id) != tried.end()) {
-      out.push_back(make(*cycle, id, true));
+    const PlanRecord* found = nullptr;
+    for (const PlanRecord& p : log.plans) {
+      if (p.t > d->actual_time + kEps) break;
+      const auto tried = TriedVehicles(p.result);
+      if (std::find(tried.begin(), tried.end(), id) != tried.end()) found = &p;
     }
+    if (found != nullptr) out.push_back(make(*found, id, true));
   }
   return out;
 }

@@ -58,7 +58,8 @@ struct VehiclePet {
 struct PredictionRecord {
   int vehicle_id = 0;
   double cycle_t = 0.0;        // [s] time of the planning cycle the prediction is taken from
-  bool at_commitment = false;  // the ego never entered a conflict zone: cycle at commitment
+  bool at_commitment = false;  // the ego never entered a conflict zone: the last cycle up to
+                               // the driver's commitment that tried the vehicle
   std::string predicted;       // "yield" (the cooperating vehicle), "preempt", or "none"
   std::string actual;          // the driver's frozen decision: "yield", "preempt" or "none"
   std::string order_actual;    // who entered the conflict area first: "preempt" (the vehicle),

@@ -301,20 +301,29 @@ TEST(Metrics, PredictionWithoutCrossingIsTakenAtEachDriversCommitment) {
       p.result.candidates = {Candidate(7)};
       p.result.cooperating_vehicle = 7;
     }
+    if (k == 12 || k == 15) {  // 12 commits at 3.0 s; the last cycle before that tried it: 1.5 s
+      p.result.candidates = {Candidate(12)};
+      p.result.predicted_preempt = {12};
+    }
     log.plans.push_back(p);
   }
   log.drivers = {Driver(7, world::Decision::kYield, 2.05),
-                 Driver(8, world::Decision::kPreempt, 2.5),
-                 Driver(9, world::Decision::kNone, -1.0)};
+                 Driver(8, world::Decision::kPreempt, 2.5), Driver(9, world::Decision::kNone, -1.0),
+                 Driver(12, world::Decision::kPreempt, 3.0)};
   const RunMetrics m = ComputeMetrics(log);
   EXPECT_LT(m.first_zone_t, 0.0);
-  ASSERT_EQ(m.predictions.size(), 1u);  // 8 was no candidate at its commitment, 9 never committed
+  // 8 was never a candidate up to its commitment, 9 never committed
+  ASSERT_EQ(m.predictions.size(), 2u);
   EXPECT_EQ(m.predictions[0].vehicle_id, 7);
   EXPECT_TRUE(m.predictions[0].at_commitment);
   EXPECT_NEAR(m.predictions[0].cycle_t, 2.0, 1e-12);
   EXPECT_EQ(m.predictions[0].order_actual, "none");
+  EXPECT_EQ(m.predictions[1].vehicle_id, 12);
+  EXPECT_NEAR(m.predictions[1].cycle_t, 1.5, 1e-12);
+  EXPECT_EQ(m.predictions[1].predicted, "preempt");
   EXPECT_EQ(m.pred.tn, 1);
-  EXPECT_EQ(m.pred.tp + m.pred.fp + m.pred.fn, 0);
+  EXPECT_EQ(m.pred.tp, 1);
+  EXPECT_EQ(m.pred.fp + m.pred.fn, 0);
 }
 
 TEST(Metrics, CollisionAndPlannerTimesAreCounted) {
