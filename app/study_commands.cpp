@@ -204,7 +204,9 @@ void BuildOutputs(const fs::path& dir, const sim::StudySpec& spec, bool figures)
   std::vector<std::string> figure_files;
   if (figures) {
     const fs::path script = FiguresScript();
-    const std::string cmd = "python3 '" + script.string() + "' '" + dir.string() + "'";
+    // Debian's interpreter, where python3-matplotlib lives, before any other on the PATH
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + script.string() + "' '" + dir.string() + "'";
     if (!fs::exists(script)) {
       std::fprintf(stderr, "warning: %s not found: no figures\n", script.string().c_str());
     } else if (std::system(cmd.c_str()) != 0) {

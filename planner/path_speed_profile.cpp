@@ -46,11 +46,12 @@ Trajectory FastestAlongPath(const Path& path, double s0, double v0, const PathSp
   for (int i = n - 1; i >= 0; --i) {
     v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0 * decel * ds));
   }
-  // forward pass from the measured speed
-  v[0] = std::min(v0, v[0]);
-  if (v0 > v[0]) v[0] = v0;  // cannot drop speed instantly: the braking below absorbs it
+  // forward pass from the measured speed. A start above the limits cannot drop speed
+  // instantly: it brakes down to them at `decel` (which, before a stop, is enough to stop).
+  v[0] = v0;
   for (int i = 0; i < n; ++i) {
     v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * limits.accel * ds));
+    v[i + 1] = std::max(v[i + 1], std::sqrt(std::max(0.0, v[i] * v[i] - 2.0 * decel * ds)));
   }
   // time at each station
   std::vector<double> t(n + 1, 0.0);

@@ -14,8 +14,10 @@
 
 #include "common/random.h"
 #include "sim/embedded_scenarios.h"
+#include "sim/metrics.h"
 #include "sim/scenario_loader.h"
 #include "sim/simulation.h"
+#include "sim/tracking.h"
 
 namespace turnlab::sim {
 namespace {
@@ -564,13 +566,31 @@ RunRecord MakeRunRecord(const StudyRun& run, const RunLog& log) {
   r.id = run.id;
   r.row = IdentityColumns(run);
   r.row.emplace_back("status", std::string(ToString(log.status)));
-  r.row.emplace_back("collision", log.collisions.empty() ? "0" : "1");
-  r.row.emplace_back("travel_time_s",
-                     FormatValue(log.travel_time >= 0.0 ? log.travel_time : std::nan("")));
+  const RunMetrics m = ComputeMetrics(log);
+  for (const auto& [name, value] : m.Columns()) {
+    // wall times are not reproducible: they go to timing.csv, not results.csv
+    const bool wall_time = name.size() > 3 && name.compare(name.size() - 3, 3, "_ms") == 0;
+    if (wall_time) {
+      r.timing.emplace_back(name, value);
+    } else {
+      r.row.emplace_back(name, FormatValue(value));
+    }
+  }
+  // tracking error of executed vs planned motion and the drivability agreement (docs/tracking.md)
+  for (const auto& [name, value] : ComputeTracking(log).Columns()) {
+    r.row.emplace_back(name == "samples" ? "tracking_samples" : name, FormatValue(value));
+  }
+  const double dt = 1.0 / MetricsOptions{}.jerk_rate_hz;
+  for (std::size_t i = 0; i < m.jerk_samples.size(); ++i) {
+    r.jerk.emplace_back(static_cast<double>(i) * dt, m.jerk_samples[i]);
+  }
+  // oncoming vehicles in each cycle's snapshot: the vehicles recorded at the planning instant
+  std::size_t vi = 0;
   for (const PlanRecord& p : log.plans) {
+    while (vi < log.vehicles.size() && log.vehicles[vi].t < p.t - 1e-6) ++vi;
     int vehicles = 0;
-    for (const VehicleSample& v : log.vehicles) {
-      if (std::abs(v.t - p.t) < 1e-6) ++vehicles;
+    for (std::size_t k = vi; k < log.vehicles.size() && log.vehicles[k].t < p.t + 1e-6; ++k) {
+      ++vehicles;
     }
     r.cycles.emplace_back(vehicles, p.result.solve_time_ms);
   }

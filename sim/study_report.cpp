@@ -149,8 +149,7 @@ std::string StudyTables(const StudySpec& spec, const std::vector<RunRecord>& all
   const std::vector<std::string> planners = PlannersOf(spec, records);
   const std::string ref = Reference(planners);
   std::string out = "# Study " + spec.name + "\n\n";
-  out += "Study file `" + spec.source + "`, base scenario `" + spec.scenario + "`, " +
-         std::to_string(records.size()) + " runs";
+  out += "Base scenario `" + spec.scenario + "`, " + std::to_string(records.size()) + " runs";
   std::size_t expected =
       spec.cells.size() * static_cast<std::size_t>(spec.scenarios) * spec.planners.size();
   for (const auto& a : spec.sweep) expected *= a.values.size();

@@ -13,3 +13,11 @@ turnlab_add_test(app_run_scene_test SOURCES run_scene_test.cpp ${TURNLAB_ROOT}/a
 if(TARGET CLI11::CLI11)
   target_link_libraries(app_run_scene_test PRIVATE CLI11::CLI11)
 endif()
+
+turnlab_add_test(app_study_cli_test SOURCES study_cli_test.cpp LIBS turnlab_common)
+add_dependencies(app_study_cli_test turnlab)
+target_compile_definitions(app_study_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")
+
+turnlab_add_test(app_score_cli_test SOURCES score_cli_test.cpp LIBS turnlab_common nlohmann_json::nlohmann_json)
+add_dependencies(app_score_cli_test turnlab)
+target_compile_definitions(app_score_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")

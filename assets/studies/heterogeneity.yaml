@@ -1,0 +1,16 @@
+# Intention prediction (Table 1) against driver heterogeneity: the spread of the drivers'
+# yield thresholds H_i and the share of drivers that never yield. The ICMP predicts with the
+# mean H; the more the drivers differ from it, the more its predictions should miss.
+#   turnlab study assets/studies/heterogeneity.yaml --jobs 2 --out out/studies/heterogeneity
+name: heterogeneity
+scenario: default
+planners: [icmp]
+seed: 77
+scenarios: 12              # per sweep point
+set:
+  duration_s: 60
+draw:
+  traffic.flow_rate_vph: [600, 1400]
+sweep:
+  traffic.driver.threshold_h_sd_mps2: [0.0, 0.05, 0.1, 0.2]
+  traffic.driver.noncompliant_share: [0.0, 0.1, 0.3]

@@ -1,0 +1,131 @@
+// turnlab study / study merge, run as a user would: reproducible results, shards that merge into
+// the unsharded study, resumption, bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;
+};
+
+Result Cli(const std::string& args) {
+  const std::string cmd = std::string(TURNLAB_CLI) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Two small cells, two planners, short runs: 8 runs of a few simulated seconds each.
+const char* kStudy = R"(name: small
+scenario: low_flow
+planners: [gap, icmp]
+seed: 11
+scenarios: 2
+set: {duration_s: 25}
+cells:
+  - name: low
+    draw: {traffic.flow_rate_vph: [300, 600]}
+  - name: medium
+    set: {traffic.flow_rate_vph: 1000}
+case: {cell: low, scenario: 1, planner: icmp}
+)";
+
+class StudyCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("turnlab_study_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "small.yaml") << kStudy;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Study(const std::string& out, const std::string& extra = "") {
+    return "study " + (dir_ / "small.yaml").string() + " --out " + (dir_ / out).string() +
+           " --jobs 2 --no-figures " + extra;
+  }
+  fs::path dir_;
+};
+
+TEST_F(StudyCli, SameStudyTwiceGivesTheSameResultsAndShardsMergeIntoIt) {
+  const Result a = Cli(Study("a"));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const std::string results = Slurp(dir_ / "a" / "results.csv");
+  // 8 runs plus the header, every one finished
+  EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 9) << results;
+  EXPECT_EQ(results.find(",error,"), std::string::npos) << results;
+  EXPECT_NE(results.find("run_id,scenario,cell,seed,flow_rate_vph,flow_group,planner,status"),
+            std::string::npos);
+  for (const char* f : {"table.md", "report.html", "timing.csv", "samples.csv", "cycles.csv",
+                        "case/drivers.csv", "case/scene.json", "study.yaml"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "a" / f)) << f;
+  }
+
+  const Result b = Cli(Study("b"));
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_EQ(Slurp(dir_ / "b" / "results.csv"), results);
+
+  ASSERT_EQ(Cli(Study("s1", "--shard 1/2")).exit_code, 0);
+  ASSERT_EQ(Cli(Study("s2", "--shard 2/2")).exit_code, 0);
+  const std::string s1 = Slurp(dir_ / "s1" / "results.csv");
+  EXPECT_LT(std::count(s1.begin(), s1.end(), '\n'), 9) << "a shard holds part of the study";
+  const Result m = Cli("study merge " + (dir_ / "s1").string() + " " + (dir_ / "s2").string() +
+                       " --out " + (dir_ / "merged").string() + " --no-figures");
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  EXPECT_EQ(Slurp(dir_ / "merged" / "results.csv"), results);
+  EXPECT_EQ(Slurp(dir_ / "merged" / "table.md"), Slurp(dir_ / "a" / "table.md"));
+}
+
+TEST_F(StudyCli, RerunSkipsFinishedRunsAndRedoesMissingOnes) {
+  ASSERT_EQ(Cli(Study("r", "--shard 1/2")).exit_code, 0);
+  const Result again = Cli(Study("r"));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("4 to run"), std::string::npos) << again.output;
+  const Result full = Cli(Study("full"));
+  ASSERT_EQ(full.exit_code, 0);
+  EXPECT_EQ(Slurp(dir_ / "r" / "results.csv"), Slurp(dir_ / "full" / "results.csv"));
+}
+
+TEST_F(StudyCli, BadInputExitsTwoWithTheFileAndLine) {
+  std::ofstream(dir_ / "bad.yaml") << "scenario: default\nplanners: [icmp, teleport]\n";
+  const Result r = Cli("study " + (dir_ / "bad.yaml").string() + " --out " + (dir_ / "x").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:2: planners[1]"), std::string::npos) << r.output;
+  EXPECT_EQ(Cli(Study("y", "--shard 3/2")).exit_code, 2);
+  // a folder of another study is refused, not overwritten
+  ASSERT_EQ(Cli(Study("z", "--shard 1/4")).exit_code, 0);
+  std::ofstream(dir_ / "other.yaml") << std::string(kStudy) + "# changed\n";
+  const Result other = Cli("study " + (dir_ / "other.yaml").string() + " --out " +
+                           (dir_ / "z").string() + " --no-figures");
+  EXPECT_EQ(other.exit_code, 2) << other.output;
+  EXPECT_NE(other.output.find("different study"), std::string::npos) << other.output;
+  const Result merge = Cli("study merge " + (dir_ / "nowhere").string());
+  EXPECT_EQ(merge.exit_code, 2) << merge.output;
+}
+
+}  // namespace
