@@ -340,7 +340,8 @@ struct IcmpPlanner::Impl {
     Attempt out;
     const auto& lanes = x.oncoming_lanes();
     const int j_id = j >= 0 ? snap.vehicles[j].id : 0;
-    const TrafficPrediction pred = Predict(snap, j_id);
+    const TrafficPrediction pred = PredictTraffic(snap, opt.prediction_idm, j_id,
+                                                  opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
     // conflict points
     std::vector<Vec2> pcs;
     std::vector<double> ds;
@@ -577,19 +578,6 @@ struct IcmpPlanner::Impl {
     return out;
   }
 
-  // the prediction with `yielding_id` (0: none) yielding at H until the horizon: the one with no
-  // yielding vehicle is made once per cycle, each candidate re-simulates only its own lane
-  std::optional<TrafficPrediction> free_prediction;
-  TrafficPrediction Predict(const PlanningSnapshot& snap, int yielding_id) {
-    if (!free_prediction) {
-      free_prediction = PredictTraffic(snap, opt.prediction_idm, 0, opt.threshold_h_mps2, kInf,
-                                       opt.t_max_s + 5.0);
-    }
-    if (yielding_id == 0) return *free_prediction;
-    return RepredictWithYield(*free_prediction, snap, opt.prediction_idm, yielding_id,
-                              opt.threshold_h_mps2, kInf);
-  }
-
   CurvatureTable Curvature(const Path& path, double s_begin, double s_end) const {
     return EffectiveCurvature(path, s_begin, s_end, opt.speed.limits.a_lat_max,
                               opt.drivability.max_steer_rate_radps, vehicle.wheelbase_m);
@@ -786,7 +774,6 @@ struct IcmpPlanner::Impl {
   PlanResult Plan(const PlanningSnapshot& snap) {
     PlanResult result;
     path_cache.clear();
-    free_prediction.reset();
     const Path& nominal = x.nominal_path();
     const double s_lo = last_s < 0.0 ? -1e300 : last_s - 5.0;
     const double s_hi = last_s < 0.0 ? 1e300 : last_s + 20.0;
@@ -915,7 +902,8 @@ struct IcmpPlanner::Impl {
           if (i == j) continue;
           (committed[i] || arrival[i] < arrival[j] ? obstacles : later).push_back(i);
         }
-        const TrafficPrediction pred = Predict(snap, last_coop);
+        const TrafficPrediction pred = PredictTraffic(
+            snap, opt.prediction_idm, last_coop, opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
         Trajectory rest = last_plan;
         rest.points.erase(
             std::remove_if(rest.points.begin(), rest.points.end(),

@@ -37,20 +37,15 @@ double TrafficPrediction::TimeAtStation(int i, double s) const {
   return std::numeric_limits<double>::infinity();
 }
 
-namespace {
-
-// The prediction loop over the vehicles of the lanes with lane_mask[lane] (all when empty) into
-// `pred`, whose vehicles must be sized to the snapshot. A vehicle follows only the leader in its
-// own lane, so each lane's numbers do not depend on which other lanes are simulated.
-void SimulateLanes(const PlanningSnapshot& snapshot, const world::IdmParams& idm, int yielding_id,
-                   double yield_accel, double yield_until, int n, double dt,
-                   const std::vector<bool>& lane_mask, TrafficPrediction& pred) {
+TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot, const world::IdmParams& idm,
+                                 int yielding_id, double yield_accel, double yield_until,
+                                 double horizon, double dt) {
+  TrafficPrediction pred;
+  pred.t0 = snapshot.t;
+  pred.dt = dt;
+  const int n = static_cast<int>(std::ceil(horizon / dt)) + 1;
   const std::size_t m = snapshot.vehicles.size();
-  const auto in = [&](std::size_t i) {
-    const int lane = snapshot.vehicles[i].lane;
-    return lane_mask.empty() ||
-           (lane >= 0 && lane < static_cast<int>(lane_mask.size()) && lane_mask[lane]);
-  };
+  pred.vehicles.resize(m);
   // order per lane, front first
   std::vector<int> order(m);
   std::iota(order.begin(), order.end(), 0);
@@ -61,7 +56,6 @@ void SimulateLanes(const PlanningSnapshot& snapshot, const world::IdmParams& idm
   });
   std::vector<double> s(m), v(m);
   for (std::size_t i = 0; i < m; ++i) {
-    if (!in(i)) continue;
     const auto& o = snapshot.vehicles[i];
     pred.vehicles[i] = {o.id, o.lane, o.box, {}, {}};
     pred.vehicles[i].s.reserve(n);
@@ -72,14 +66,12 @@ void SimulateLanes(const PlanningSnapshot& snapshot, const world::IdmParams& idm
   std::vector<double> a(m);
   for (int k = 0; k < n; ++k) {
     for (std::size_t i = 0; i < m; ++i) {
-      if (!in(i)) continue;
       pred.vehicles[i].s.push_back(s[i]);
       pred.vehicles[i].v.push_back(v[i]);
     }
     const double t = snapshot.t + k * dt;
     for (std::size_t r = 0; r < m; ++r) {
       const int i = order[r];
-      if (!in(i)) continue;
       const bool has_leader =
           r > 0 && snapshot.vehicles[order[r - 1]].lane == snapshot.vehicles[i].lane;
       const int leader = has_leader ? order[r - 1] : -1;
@@ -91,7 +83,6 @@ void SimulateLanes(const PlanningSnapshot& snapshot, const world::IdmParams& idm
       if (snapshot.vehicles[i].id == yielding_id && t < yield_until) a[i] = yield_accel;
     }
     for (std::size_t i = 0; i < m; ++i) {
-      if (!in(i)) continue;
       const double vn = v[i] + a[i] * dt;
       if (vn >= 0.0) {
         s[i] += (v[i] + vn) / 2.0 * dt;
@@ -102,37 +93,6 @@ void SimulateLanes(const PlanningSnapshot& snapshot, const world::IdmParams& idm
       }
     }
   }
-}
-
-}  // namespace
-
-TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot, const world::IdmParams& idm,
-                                 int yielding_id, double yield_accel, double yield_until,
-                                 double horizon, double dt) {
-  TrafficPrediction pred;
-  pred.t0 = snapshot.t;
-  pred.dt = dt;
-  const int n = static_cast<int>(std::ceil(horizon / dt)) + 1;
-  pred.vehicles.resize(snapshot.vehicles.size());
-  SimulateLanes(snapshot, idm, yielding_id, yield_accel, yield_until, n, dt, {}, pred);
-  return pred;
-}
-
-TrafficPrediction RepredictWithYield(const TrafficPrediction& base,
-                                     const PlanningSnapshot& snapshot, const world::IdmParams& idm,
-                                     int yielding_id, double yield_accel, double yield_until) {
-  TrafficPrediction pred = base;
-  int lanes = 0;
-  for (const auto& o : snapshot.vehicles) lanes = std::max(lanes, o.lane + 1);
-  std::vector<bool> mask(lanes, false);
-  bool any = false;
-  for (const auto& o : snapshot.vehicles) {
-    // the yielding vehicle's lane, and the lane of a vehicle with id 0 (it yields in `base`)
-    if (o.id == yielding_id || o.id == 0) mask[o.lane] = any = true;
-  }
-  if (!any) return pred;
-  SimulateLanes(snapshot, idm, yielding_id, yield_accel, yield_until, base.steps(), base.dt, mask,
-                pred);
   return pred;
 }
 

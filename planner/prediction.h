@@ -42,13 +42,4 @@ TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot, const world::
                                  int yielding_id, double yield_accel, double yield_until,
                                  double horizon, double dt = 0.1);
 
-/// PredictTraffic(snapshot, idm, yielding_id, yield_accel, yield_until, horizon, dt) from
-/// `base` = PredictTraffic(snapshot, idm, 0, ..., horizon, dt), the prediction with no yielding
-/// vehicle: only the yielding vehicle's lane is simulated again (a vehicle follows only its own
-/// lane's leader), so the result is the same, number for number, at a fraction of the cost.
-/// Precondition: `base` was made from this snapshot and idm with yielding id 0.
-TrafficPrediction RepredictWithYield(const TrafficPrediction& base,
-                                     const PlanningSnapshot& snapshot, const world::IdmParams& idm,
-                                     int yielding_id, double yield_accel, double yield_until);
-
 }  // namespace turnlab::planner

@@ -25,17 +25,6 @@ PlanningSnapshot TwoLanes() {
   return s;
 }
 
-void ExpectSame(const TrafficPrediction& a, const TrafficPrediction& b) {
-  ASSERT_EQ(a.vehicles.size(), b.vehicles.size());
-  EXPECT_EQ(a.t0, b.t0);
-  EXPECT_EQ(a.dt, b.dt);
-  for (std::size_t i = 0; i < a.vehicles.size(); ++i) {
-    EXPECT_EQ(a.vehicles[i].id, b.vehicles[i].id);
-    EXPECT_EQ(a.vehicles[i].s, b.vehicles[i].s) << "vehicle " << i;
-    EXPECT_EQ(a.vehicles[i].v, b.vehicles[i].v) << "vehicle " << i;
-  }
-}
-
 TEST(Prediction, YieldingVehicleDeceleratesAtHThenStops) {
   const PlanningSnapshot s = TwoLanes();
   const TrafficPrediction p = PredictTraffic(s, world::IdmParams{}, 3, -2.0, 1e9, 10.0, 0.1);
@@ -47,16 +36,12 @@ TEST(Prediction, YieldingVehicleDeceleratesAtHThenStops) {
   EXPECT_NEAR(p.vehicles[2].s[100], 30.0 + 11.0 * 11.0 / 4.0, 1e-9);
 }
 
-TEST(Prediction, RepredictionFromTheFreePredictionIsIdentical) {
+TEST(Prediction, FollowerOfAYieldingLeaderBrakesOtherLanesDoNot) {
   const PlanningSnapshot s = TwoLanes();
   const world::IdmParams idm;
   const TrafficPrediction free = PredictTraffic(s, idm, 0, -0.15, 1e9, 20.0);
-  for (int id : {1, 2, 3, 7}) {
-    ExpectSame(RepredictWithYield(free, s, idm, id, -0.15, 1e9),
-               PredictTraffic(s, idm, id, -0.15, 1e9, 20.0));
-  }
-  // the follower of a yielding leader brakes too; the other lane is untouched
-  const TrafficPrediction y1 = RepredictWithYield(free, s, idm, 1, -0.15, 1e9);
+  const TrafficPrediction y1 = PredictTraffic(s, idm, 1, -0.15, 1e9, 20.0);
+  EXPECT_LT(y1.vehicles[0].s.back(), free.vehicles[0].s.back());
   EXPECT_LT(y1.vehicles[1].s.back(), free.vehicles[1].s.back());
   EXPECT_EQ(y1.vehicles[2].s, free.vehicles[2].s);
 }
