@@ -26,7 +26,7 @@ using Action = std::function<int()>;
 /// run, validate, demo, scenario-reference (app/run_commands.cpp).
 void AddRunCommands(CLI::App& app, Action& action);
 void AddDataCommands(CLI::App& app, Action& action);
-/// study, study merge (app/study_commands.cpp).
+/// study, study merge, track, track merge (app/study_commands.cpp).
 void AddStudyCommands(CLI::App& app, Action& action);
 /// score RUN_DIR (app/score_commands.cpp).
 void AddScoreCommands(CLI::App& app, Action& action);

@@ -26,6 +26,7 @@
 #include "sim/simulation.h"
 #include "sim/study.h"
 #include "sim/study_report.h"
+#include "sim/track_report.h"
 
 namespace turnlab::app {
 namespace {
@@ -33,6 +34,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct StudyFlags {
+  bool track = false;  // turnlab track: both drivability models on every plan, tracking figures
   std::string study;
   std::string out;
   int jobs = 0;  // 0: one per core
@@ -42,6 +44,7 @@ struct StudyFlags {
 };
 
 struct MergeFlags {
+  bool track = false;
   std::vector<std::string> dirs;
   std::string out;
   bool figures = true;
@@ -188,43 +191,52 @@ std::vector<sim::RunRecord> ReadRecords(const fs::path& dir) {
   return records;
 }
 
-// The figures script: from the source tree, beside the assets.
-fs::path FiguresScript() {
-  return fs::path(TURNLAB_ASSETS_DIR).parent_path() / "scripts" / "study_figures.py";
+// A figures script of scripts/, from the source tree beside the assets.
+fs::path Script(const char* name) {
+  return fs::path(TURNLAB_ASSETS_DIR).parent_path() / "scripts" / name;
+}
+
+// Runs a figures script on the study folder; a missing script or matplotlib is a warning.
+void RunFiguresScript(const char* name, const fs::path& dir) {
+  const fs::path script = Script(name);
+  // Debian's interpreter, where python3-matplotlib lives, before any other on the PATH
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " '" + script.string() + "' '" + dir.string() + "'";
+  if (!fs::exists(script)) {
+    std::fprintf(stderr, "warning: %s not found: no figures\n", script.string().c_str());
+  } else if (std::system(cmd.c_str()) != 0) {
+    std::fprintf(stderr, "warning: the figures script failed (%s): tables written, no figures\n",
+                 cmd.c_str());
+  }
 }
 
 // Writes the study's tables, figures and report from the records in `dir`.
-void BuildOutputs(const fs::path& dir, const sim::StudySpec& spec, bool figures) {
+void BuildOutputs(const fs::path& dir, const sim::StudySpec& spec, bool figures, bool track) {
   const std::vector<sim::RunRecord> records = ReadRecords(dir);
   WriteFileAtomic(dir / "results.csv", sim::ResultsCsv(records));
   WriteFileAtomic(dir / "timing.csv", sim::TimingCsv(records));
   WriteFileAtomic(dir / "samples.csv", sim::SamplesCsv(records));
   WriteFileAtomic(dir / "cycles.csv", sim::CyclesCsv(records));
   WriteFileAtomic(dir / "table.md", sim::StudyTables(spec, records));
-  std::vector<std::string> figure_files;
+  WriteFileAtomic(dir / "track.csv", sim::TrackCsv(spec, records));
+  WriteFileAtomic(dir / "track.md", sim::TrackTables(spec, records));
   if (figures) {
-    const fs::path script = FiguresScript();
-    // Debian's interpreter, where python3-matplotlib lives, before any other on the PATH
-    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + script.string() + "' '" + dir.string() + "'";
-    if (!fs::exists(script)) {
-      std::fprintf(stderr, "warning: %s not found: no figures\n", script.string().c_str());
-    } else if (std::system(cmd.c_str()) != 0) {
-      std::fprintf(stderr, "warning: the figures script failed (%s): tables written, no figures\n",
-                   cmd.c_str());
-    }
+    RunFiguresScript("study_figures.py", dir);
+    if (track) RunFiguresScript("track_figures.py", dir);
   }
+  std::vector<std::string> figure_files;
   if (fs::is_directory(dir / "figures")) {
     for (const auto& e : fs::directory_iterator(dir / "figures")) {
       if (e.path().extension() == ".png") figure_files.push_back(e.path().filename().string());
     }
     std::sort(figure_files.begin(), figure_files.end());
   }
-  WriteFileAtomic(dir / "report.html",
-                  sim::StudyReportHtml(spec, records, ReadText(dir / "table.md"), figure_files));
+  const std::string tables =
+      ReadText(dir / "table.md") + (track ? "\n" + ReadText(dir / "track.md") : std::string());
+  WriteFileAtomic(dir / "report.html", sim::StudyReportHtml(spec, records, tables, figure_files));
   std::printf(
-      "study %s: %zu runs in %s: results.csv, timing.csv, samples.csv, cycles.csv, "
-      "table.md, %zu figures, report.html\n",
+      "study %s: %zu runs in %s: results.csv, timing.csv, samples.csv, cycles.csv, track.csv, "
+      "table.md, track.md, %zu figures, report.html\n",
       spec.name.c_str(), records.size(), dir.string().c_str(), figure_files.size());
 }
 
@@ -247,12 +259,17 @@ void PrepareFolder(const fs::path& out, const sim::StudySpec& spec) {
 int RunStudy(const StudyFlags& f) {
   const sim::StudySpec spec = sim::LoadStudyFile(f.study);
   std::vector<sim::StudyRun> runs = sim::ExpandStudy(spec);
+  if (f.track) {  // every plan checked by both vehicle models (docs/tracking.md)
+    for (auto& r : runs) r.resolved.simulation.check_drivability = true;
+  }
   const std::size_t total = runs.size();
   if (!f.shard.empty()) {
     const auto [i, n] = ParseShard(f.shard);
     runs = sim::ShardOf(std::move(runs), i, n);
   }
-  const fs::path out = f.out.empty() ? fs::path("out") / "studies" / spec.name : fs::path(f.out);
+  const fs::path out = !f.out.empty() ? fs::path(f.out)
+                       : f.track      ? fs::path("out") / "track" / spec.name
+                                      : fs::path("out") / "studies" / spec.name;
   PrepareFolder(out, spec);
   std::vector<sim::StudyRun> pending;
   for (auto& r : runs) {
@@ -272,7 +289,7 @@ int RunStudy(const StudyFlags& f) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("study %s: %zu runs done in %.1f s wall, %d failed\n", spec.name.c_str(),
               pending.size(), wall, failed);
-  BuildOutputs(out, spec, f.figures);
+  BuildOutputs(out, spec, f.figures, f.track);
   return failed > 0 ? kExitRunError : kExitOk;
 }
 
@@ -307,18 +324,29 @@ int MergeStudies(const MergeFlags& f) {
     }
   }
   std::printf("merged %d run records into %s\n", copied, out.string().c_str());
-  BuildOutputs(out, spec, f.figures);
+  BuildOutputs(out, spec, f.figures, f.track);
   return kExitOk;
 }
 
 }  // namespace
 
-void AddStudyCommands(CLI::App& app, Action& action) {
+namespace {
+
+// `study` and `track` take the same study files and flags; `track` also checks every plan
+// with both vehicle models and draws error against each swept parameter.
+void AddStudyLikeCommand(CLI::App& app, Action& action, bool track) {
   auto flags = std::make_shared<StudyFlags>();
+  flags->track = track;
   CLI::App* study = app.add_subcommand(
-      "study", "Run a study (scenarios x planners) in parallel and build its tables and report");
-  study->add_option("study", flags->study, "Study file (YAML, docs/studies.md)");
-  study->add_option("--out", flags->out, "Study folder (default out/studies/<study name>)");
+      track ? "track" : "study",
+      track ? "Run a tracking-error study: executed vs planned motion over swept parameters"
+            : "Run a study (scenarios x planners) in parallel and build its tables and report");
+  study->add_option(
+      "study", flags->study,
+      track ? "Study file (YAML, docs/tracking.md)" : "Study file (YAML, docs/studies.md)");
+  study->add_option("--out", flags->out,
+                    track ? "Study folder (default out/track/<study name>)"
+                          : "Study folder (default out/studies/<study name>)");
   study->add_option("--jobs", flags->jobs, "Runs at a time (default: one per core)")
       ->check(CLI::Range(1, 256));
   study->add_option("--shard", flags->shard, "Run only slice I of N (1-based), e.g. 2/8");
@@ -326,6 +354,7 @@ void AddStudyCommands(CLI::App& app, Action& action) {
   study->add_flag("!--no-figures", flags->figures, "Skip the matplotlib figures");
 
   auto merge = std::make_shared<MergeFlags>();
+  merge->track = track;
   CLI::App* merge_cmd =
       study->add_subcommand("merge", "Join the folders of study shards and rebuild the outputs");
   merge_cmd->add_option("dirs", merge->dirs, "Study folders of the same study")->required();
@@ -338,6 +367,13 @@ void AddStudyCommands(CLI::App& app, Action& action) {
     if (flags->study.empty()) throw CLI::RequiredError("study");
     action = [flags] { return RunStudy(*flags); };
   });
+}
+
+}  // namespace
+
+void AddStudyCommands(CLI::App& app, Action& action) {
+  AddStudyLikeCommand(app, action, /*track=*/false);
+  AddStudyLikeCommand(app, action, /*track=*/true);
 }
 
 }  // namespace turnlab::app

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -126,6 +127,51 @@ TEST_F(StudyCli, BadInputExitsTwoWithTheFileAndLine) {
   EXPECT_NE(other.output.find("different study"), std::string::npos) << other.output;
   const Result merge = Cli("study merge " + (dir_ / "nowhere").string());
   EXPECT_EQ(merge.exit_code, 2) << merge.output;
+}
+
+TEST_F(StudyCli, TrackSweepsTheVehicleAndCountsBothDrivabilityVerdicts) {
+  std::ofstream(dir_ / "track.yaml") << R"(scenario: low_flow
+planners: [gap]
+scenarios: 1
+set: {duration_s: 25}
+sweep:
+  ego.vehicle.tyre_friction: [0.15, 1.0]
+)";
+  const Result r = Cli("track " + (dir_ / "track.yaml").string() + " --out " +
+                       (dir_ / "t").string() + " --jobs 2 --no-figures");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = Slurp(dir_ / "t" / "track.csv");
+  std::istringstream lines(csv);
+  std::string header, row;
+  std::getline(lines, header);
+  ASSERT_EQ(header.rfind("run_id,cell,seed,flow_rate_vph,planner,tyre_friction,status,", 0), 0u)
+      << header;
+  // every plan was checked by both models, and the four cells of the agreement count them all
+  const auto index = [&](const std::string& name) {
+    std::istringstream h(header);
+    std::string c;
+    for (int i = 0; std::getline(h, c, ','); ++i) {
+      if (c == name) return i;
+    }
+    return -1;
+  };
+  int rows = 0;
+  while (std::getline(lines, row)) {
+    std::vector<double> v;
+    std::istringstream f(row);
+    std::string c;
+    while (std::getline(f, c, ',')) v.push_back(std::atof(c.c_str()));
+    const double checked = v[index("drivability_checked")];
+    EXPECT_GT(checked, 0.0) << row;
+    EXPECT_EQ(checked, v[index("drivability_both_pass")] + v[index("drivability_kinematic_only")] +
+                           v[index("drivability_bullet_only")] + v[index("drivability_both_fail")])
+        << row;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2);
+  const std::string md = Slurp(dir_ / "t" / "track.md");
+  EXPECT_NE(md.find("## By ego.vehicle.tyre_friction"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Proposed drivability thresholds"), std::string::npos) << md;
 }
 
 }  // namespace
