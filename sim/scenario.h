@@ -9,6 +9,7 @@
 #include "common/fields.h"
 #include "planner/gap_acceptance.h"
 #include "planner/icmp_planner.h"
+#include "planner/potential_field.h"
 #include "vehicles/vehicle_params.h"
 #include "world/intersection.h"
 #include "world/traffic.h"
@@ -36,12 +37,15 @@ struct PlannerSpec {
   std::string name = "icmp";  // which planner runs the ego
   planner::IcmpOptions icmp;
   planner::GapAcceptanceOptions gap;
+  planner::PotentialFieldOptions pf;
 
   template <class V>
   void VisitFields(V&& v) {
-    v(FieldInfo{"name", "", "planner that drives the ego", Range::Any(), {"icmp", "gap"}}, name);
+    v(FieldInfo{"name", "", "planner that drives the ego", Range::Any(), {"icmp", "pf", "gap"}},
+      name);
     v.Section("icmp", "intended cooperative motion planner (paper section 3)", icmp);
     v.Section("gap", "gap-acceptance baseline", gap);
+    v.Section("pf", "potential-field baseline (docs/potential-field.md)", pf);
   }
 };
 

@@ -10,6 +10,7 @@
 #include "common/random.h"
 #include "planner/drivability.h"
 #include "planner/gap_acceptance.h"
+#include "planner/potential_field.h"
 #include "vehicles/bullet_world.h"
 #include "vehicles/tracking_controller.h"
 #include "world/traffic.h"
@@ -30,12 +31,16 @@ std::string_view ToString(RunStatus s) {
   return "error";
 }
 
-std::vector<std::string> PlannerNames() { return {"icmp", "gap"}; }
+std::vector<std::string> PlannerNames() { return {"icmp", "pf", "gap"}; }
 
 std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Scenario& scenario,
                                               const world::Intersection& intersection) {
   if (name == "gap") {
     return std::make_unique<planner::GapAcceptancePlanner>(intersection, scenario.planner.gap);
+  }
+  if (name == "pf") {
+    return std::make_unique<planner::PotentialFieldPlanner>(intersection, scenario.ego.vehicle,
+                                                            scenario.planner.pf);
   }
   if (name == "icmp") {
     const planner::IcmpOptions& o = scenario.planner.icmp;
