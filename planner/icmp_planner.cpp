@@ -219,6 +219,23 @@ struct IcmpPlanner::Impl {
     }
   }
 
+  // The ego's footprint reaches more than `depth` [m] into an oncoming lane (within the box).
+  // Commitment to clear (step 11) counts from kCommitDepthM: a car that crept a few millimetres
+  // over the lane's edge while standing still can and should stay put rather than cross in
+  // front of a vehicle; the oncoming car passes it with its lateral clearance.
+  static constexpr double kCommitDepthM = 0.3;
+  bool InsideLane(const VehicleState& ego, double depth) const {
+    const Extent e = FootprintExtent(ego.pose(), vehicle.box(), vehicle.rear_overhang_m);
+    if (e.y_hi <= -x.box_half()) return false;
+    const double w = x.params().lane_width_m;
+    for (const auto& lane : x.oncoming_lanes()) {
+      if (e.x_lo < lane.center_x + w / 2.0 - depth && e.x_hi > lane.center_x - w / 2.0) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   // the path from the ego through P_c to D and on along the exit lane
   struct BuiltPath {
     Path path;
@@ -742,19 +759,31 @@ struct IcmpPlanner::Impl {
     } else {
       hold = x.hold_s(opt.hold_margin_m);
     }
-    const double dist = std::max(hold - s_ego, 0.0);
-    const double v0 = std::max(snap.ego.speed, 0.0);
-    const CurvatureTable curv = CurvatureTable::FromPath(path, s_ego, s_ego + dist + 1.0);
+    // the hold point, or, once the ego has crept past it, the edge of the first conflict zone
+    // (hold_margin_m further, less 5 cm): short of the zone the ego can still stop, and must
+    // rather than cross in front of a vehicle (DESIGN.md step 10)
+    const double to_zone = hold + opt.hold_margin_m - 0.05 - s_ego;
+    const double dist = hold >= s_ego ? hold - s_ego : std::max(to_zone, 0.0);
+    double v0 = std::max(snap.ego.speed, 0.0);
+    if (dist <= 1e-3 && v0 < 0.05) v0 = 0.0;  // creeping at the line: stand
+    const CurvatureTable curv =
+        CurvatureTable::FromPath(path, s_ego, s_ego + std::max(dist, to_zone) + 1.0);
     SpeedPlanResult stop =
         PlanComfortableStop(v0, Bound(a0, opt.speed.limits.a_min, opt.speed.limits.a_max), dist,
                             curv, opt.speed.limits);
     feasible = stop.status == SpeedStatus::kOk;
+    if (!feasible && to_zone > dist) {  // too close for the hold point: the zone's edge
+      stop = PlanComfortableStop(v0, Bound(a0, opt.speed.limits.a_min, opt.speed.limits.a_max),
+                                 to_zone, curv, opt.speed.limits);
+      feasible = stop.status == SpeedStatus::kOk;
+    }
     if (!feasible) {  // brake as hard as the car may
       SpeedLimits hard = opt.speed.limits;
       hard.a_min = -vehicle.max_decel_mps2;
       hard.jerk_min = -20.0;
       hard.jerk_max = 20.0;
-      stop = PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), dist, curv, hard);
+      stop = PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), std::max(dist, to_zone),
+                                 curv, hard);
       feasible = stop.status == SpeedStatus::kOk;
     }
     // re-base the plan's stations onto the path (the plan starts at station 0)
@@ -787,7 +816,7 @@ struct IcmpPlanner::Impl {
     }
     std::vector<bool> entered, cleared;
     LaneProgress(snap.ego, entered, cleared);
-    const bool in_zone = std::any_of(entered.begin(), entered.end(), [](bool b) { return b; });
+    const bool in_zone = InsideLane(snap.ego, kCommitDepthM);
 
     // vehicles that still matter: not past the ego's path, in lanes the ego has not cleared
     const auto& lanes = x.oncoming_lanes();
