@@ -786,6 +786,19 @@ struct IcmpPlanner::Impl {
                                  curv, hard);
       feasible = stop.status == SpeedStatus::kOk;
     }
+    if (!feasible && snap.ego.speed < 0.1) {
+      // a car that practically stands, short of the lanes, can always stay where it is
+      // (the quintic stop cannot start from a creep with a positive a_0 within millimetres)
+      feasible = true;
+      Trajectory stand;
+      stand.path = path;
+      const PathPoint q = path.At(s_ego);
+      for (double t = 0.0; t <= 3.0 + 1e-9; t += kPlanDt) {
+        stand.points.push_back(
+            {snap.t + t, s_ego, q.position, q.heading, q.curvature, 0.0, 0.0, 0.0});
+      }
+      return stand;
+    }
     // re-base the plan's stations onto the path (the plan starts at station 0)
     Trajectory traj = SampleTrajectory(stop.plan, path, snap.t, kPlanDt, 3.0);
     for (auto& p : traj.points) {

@@ -60,5 +60,20 @@ TEST(IcmpPlanner, CreptPastTheHoldPointItStopsShortOfTheLaneInsteadOfCrossing) {
   EXPECT_NEAR(r.trajectory.points.back().speed, 0.0, 1e-6);
 }
 
+TEST(IcmpPlanner, CreepingAndStillAcceleratingAtTheZoneEdgeItStandsRatherThanCrosses) {
+  const HoldScene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  // a millimetre short of the zone's edge, still accelerating out of the creep: no quintic stop
+  // fits in the distance left, but the car can stand
+  PlanningSnapshot snap = AtHold(s, s.options.hold_margin_m - 0.049, 0.01, 1.5);
+  snap.ego.accel = 0.4;
+  const PlanResult r = planner.Plan(snap);
+  EXPECT_EQ(r.decision, PlanDecision::kYield) << r.message;
+  ASSERT_FALSE(r.trajectory.empty());
+  for (const auto& q : r.trajectory.points) {
+    EXPECT_LT(q.s, s.x.oncoming_lanes().front().ego_in_s) << "t = " << q.t;
+  }
+}
+
 }  // namespace
 }  // namespace turnlab::planner
