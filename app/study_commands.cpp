@@ -3,11 +3,14 @@
 // report from the records (docs/studies.md). A process per run isolates the runs: a crash or an
 // abort in one becomes that run's "error" record, and a study interrupted at any point keeps
 // every record already written, so a rerun only does what is missing.
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -130,51 +133,125 @@ void RunOne(const sim::StudyRun& run, const fs::path& out, bool keep_logs, bool 
   WriteFileAtomic(RecordPath(out, run.id), sim::RecordJson(record));
 }
 
-// Runs `runs` in up to `jobs` processes at a time; returns how many failed.
+// Whether the record of `run` exists and says it did not fail.
+bool RecordOk(const fs::path& out, const sim::StudyRun& run) {
+  const fs::path p = RecordPath(out, run.id);
+  if (!fs::exists(p)) return false;
+  const sim::RunRecord r = sim::ParseRecordJson(ReadText(p), p.string());
+  for (const auto& [k, v] : r.row) {
+    if (k == "status" && v == "error") return false;
+  }
+  return true;
+}
+
+// A run process: it reads run indices from `down`, runs each and answers one byte on `up`.
+struct Worker {
+  pid_t pid = -1;
+  int down = -1;     // parent's write end
+  int up = -1;       // parent's read end
+  int current = -1;  // index of the run it is on, -1 when idle
+};
+
+// Runs `runs` in `jobs` worker processes; returns how many failed. A worker runs one run after
+// another (so it reuses its memory), and a worker that dies (crash, abort, kill) turns its run
+// into an "error" record and is replaced.
 int RunPool(const std::vector<sim::StudyRun>& runs, const fs::path& out, int jobs, bool keep_logs,
             const sim::StudyCase& figure_case, Progress& progress) {
-  std::map<pid_t, const sim::StudyRun*> running;
-  int failed = 0;
-  const auto reap = [&] {
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid <= 0) return;
-    const auto it = running.find(pid);
-    if (it == running.end()) return;
-    const sim::StudyRun& run = *it->second;
-    running.erase(it);
-    bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(RecordPath(out, run.id));
-    if (!ok) {
-      const std::string why = WIFSIGNALED(status) ? "the run's process died of signal " +
-                                                        std::to_string(WTERMSIG(status))
-                                                  : "the run's process exited without a record";
-      WriteFileAtomic(RecordPath(out, run.id), sim::RecordJson(sim::FailedRunRecord(run, why)));
-    } else {
-      const sim::RunRecord r =
-          sim::ParseRecordJson(ReadText(RecordPath(out, run.id)), RecordPath(out, run.id).string());
-      for (const auto& [k, v] : r.row) {
-        if (k == "status" && v == "error") ok = false;
-      }
-    }
-    failed += ok ? 0 : 1;
-    progress.Finished(!ok);
+  std::signal(SIGPIPE, SIG_IGN);  // a dead worker's pipe must not kill the study
+  std::vector<Worker> workers;
+  const auto is_case = [&](const sim::StudyRun& run) {
+    return !figure_case.planner.empty() && run.cell == figure_case.cell &&
+           run.scenario == figure_case.scenario && run.planner == figure_case.planner &&
+           run.point == 0;
   };
-  for (const sim::StudyRun& run : runs) {
-    while (static_cast<int>(running.size()) >= jobs) reap();
-    const bool is_case = !figure_case.planner.empty() && run.cell == figure_case.cell &&
-                         run.scenario == figure_case.scenario &&
-                         run.planner == figure_case.planner && run.point == 0;
+  const auto start_worker = [&]() {
+    int down[2], up[2];
+    if (pipe(down) != 0 || pipe(up) != 0) throw std::runtime_error("cannot create a pipe");
     std::fflush(stdout);
     std::fflush(stderr);
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error("cannot start a run process (fork failed)");
     if (pid == 0) {
-      RunOne(run, out, keep_logs, is_case);
+      for (const Worker& w : workers) {  // other workers' pipes: theirs to close
+        close(w.down);
+        close(w.up);
+      }
+      close(down[1]);
+      close(up[0]);
+      int index = 0;
+      while (read(down[0], &index, sizeof(index)) == static_cast<ssize_t>(sizeof(index))) {
+        const sim::StudyRun& run = runs[static_cast<std::size_t>(index)];
+        RunOne(run, out, keep_logs, is_case(run));
+        const char done = 1;
+        if (write(up[1], &done, 1) != 1) break;
+      }
       std::_Exit(0);
     }
-    running[pid] = &run;
+    close(down[0]);
+    close(up[1]);
+    workers.push_back({pid, down[1], up[0], -1});
+  };
+  std::size_t next = 0;
+  int failed = 0;
+  const auto finish = [&](Worker& w, bool died, int status) {
+    const sim::StudyRun& run = runs[static_cast<std::size_t>(w.current)];
+    if (died && !fs::exists(RecordPath(out, run.id))) {
+      const std::string why = WIFSIGNALED(status) ? "the run's process died of signal " +
+                                                        std::to_string(WTERMSIG(status))
+                                                  : "the run's process exited without a record";
+      WriteFileAtomic(RecordPath(out, run.id), sim::RecordJson(sim::FailedRunRecord(run, why)));
+    }
+    const bool ok = RecordOk(out, run);
+    failed += ok ? 0 : 1;
+    progress.Finished(!ok);
+    w.current = -1;
+  };
+  const auto assign = [&](Worker& w) {
+    if (next >= runs.size()) {
+      close(w.down);  // no more work: the worker exits
+      w.down = -1;
+      return;
+    }
+    const int index = static_cast<int>(next++);
+    w.current = index;
+    if (write(w.down, &index, sizeof(index)) != static_cast<ssize_t>(sizeof(index))) {
+      // it died meanwhile: poll() sees its pipe close and gives the run an error record
+    }
+  };
+  const int count =
+      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), runs.size()));
+  for (int i = 0; i < count; ++i) start_worker();
+  for (Worker& w : workers) assign(w);
+  while (!workers.empty()) {
+    std::vector<pollfd> fds;
+    for (const Worker& w : workers) fds.push_back({w.up, POLLIN, 0});
+    if (poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("poll failed while waiting for the runs");
+    }
+    for (std::size_t i = workers.size(); i-- > 0;) {
+      if (fds[i].revents == 0) continue;
+      Worker& w = workers[i];
+      char done = 0;
+      if (read(w.up, &done, 1) == 1) {
+        finish(w, false, 0);
+        assign(w);
+        continue;
+      }
+      // the worker has gone: after its last run (pipe closed) or dead in the middle of one
+      close(w.up);
+      if (w.down >= 0) close(w.down);
+      int status = 0;
+      waitpid(w.pid, &status, 0);
+      const bool had_run = w.current >= 0;
+      if (had_run) finish(w, true, status);
+      workers.erase(workers.begin() + static_cast<std::ptrdiff_t>(i));
+      if (had_run && next < runs.size()) {
+        start_worker();
+        assign(workers.back());
+      }
+    }
   }
-  while (!running.empty()) reap();
   return failed;
 }
 
@@ -197,11 +274,12 @@ fs::path Script(const char* name) {
 }
 
 // Runs a figures script on the study folder; a missing script or matplotlib is a warning.
-void RunFiguresScript(const char* name, const fs::path& dir) {
+void RunFiguresScript(const char* name, const fs::path& dir, const std::string& args = "") {
   const fs::path script = Script(name);
   // Debian's interpreter, where python3-matplotlib lives, before any other on the PATH
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = python + " '" + script.string() + "' '" + dir.string() + "'";
+  const std::string cmd = python + " '" + script.string() + "' '" + dir.string() + "'" +
+                          (args.empty() ? "" : " ") + args;
   if (!fs::exists(script)) {
     std::fprintf(stderr, "warning: %s not found: no figures\n", script.string().c_str());
   } else if (std::system(cmd.c_str()) != 0) {
@@ -221,7 +299,10 @@ void BuildOutputs(const fs::path& dir, const sim::StudySpec& spec, bool figures,
   WriteFileAtomic(dir / "track.csv", sim::TrackCsv(spec, records));
   WriteFileAtomic(dir / "track.md", sim::TrackTables(spec, records));
   if (figures) {
-    RunFiguresScript("study_figures.py", dir);
+    // Fig. 12 needs the case run, which a study without `case` does not keep
+    RunFiguresScript(
+        "study_figures.py", dir,
+        fs::exists(dir / "case" / "drivers.csv") ? "" : "--only fig13,fig14,fig15,fig16");
     if (track) RunFiguresScript("track_figures.py", dir);
   }
   std::vector<std::string> figure_files;
