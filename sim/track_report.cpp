@@ -187,8 +187,40 @@ std::string TrackTables(const StudySpec& spec, const std::vector<RunRecord>& rec
   out +=
       "## Proposed drivability thresholds\n\nThe 99th percentile of the runs' largest errors "
       "plus 25 %, beside the thresholds of the base scenario (`planner.icmp.drivability`); "
-      "ratio > 1: the measured errors call for a looser threshold.\n\n" +
+      "ratio > 1: the measured errors call for a looser threshold. Over every run:\n\n" +
       ThresholdsMarkdown(proposals) + "\n";
+  // the same per value of the first swept parameter: a threshold is proposed for the
+  // conditions the planner must handle, not pooled over a sliding car and a gripping one
+  if (!spec.sweep.empty()) {
+    const SweepAxis& axis = spec.sweep.front();
+    std::map<std::string, std::vector<std::vector<std::pair<std::string, double>>>> by_value;
+    std::vector<std::string> order;
+    for (std::size_t i = 0; i < ok.size(); ++i) {
+      const std::string v = Get(*ok[i], axis.column);
+      if (!by_value.count(v)) order.push_back(v);
+      by_value[v].push_back(rows[i]);
+    }
+    std::sort(order.begin(), order.end(), ValueLess);
+    out += "Per value of " + axis.path + " (proposed, with proposed / current):\n\n| " +
+           axis.column + " |";
+    for (const auto& p : proposals) out += " `" + p.field + "` |";
+    out += "\n|---|";
+    for (std::size_t i = 0; i < proposals.size(); ++i) out += "---:|";
+    out += "\n";
+    for (const auto& v : order) {
+      const auto per =
+          ProposeThresholds(RunMaximaSamples(by_value[v]), spec.base.planner.icmp.drivability);
+      out += "| " + v + " |";
+      for (const auto& p : per) {
+        out += " " +
+               (p.samples > 0 ? Fmt("%.3g", p.proposed) + " (" + Fmt("%.2f", p.ratio) + ")"
+                              : std::string("–")) +
+               " |";
+      }
+      out += "\n";
+    }
+    out += "\n";
+  }
   return out;
 }
 

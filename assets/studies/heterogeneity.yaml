@@ -6,11 +6,11 @@ name: heterogeneity
 scenario: default
 planners: [icmp]
 seed: 77
-scenarios: 12              # per sweep point
+scenarios: 25              # per sweep point
 set:
   duration_s: 60
 draw:
   traffic.flow_rate_vph: [600, 1400]
 sweep:
-  traffic.driver.threshold_h_sd_mps2: [0.0, 0.05, 0.1, 0.2]
-  traffic.driver.noncompliant_share: [0.0, 0.1, 0.3]
+  traffic.driver.threshold_h_sd_mps2: [0.0, 0.1, 0.3]
+  traffic.driver.noncompliant_share: [0.0, 0.15, 0.3]
