@@ -1,6 +1,7 @@
 #include "common/trajectory.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "common/angles.h"
 
@@ -34,6 +35,19 @@ TrajectoryPoint Trajectory::At(double t) const {
   p.accel = a.accel + (b.accel - a.accel) * u;
   p.jerk = a.jerk + (b.jerk - a.jerk) * u;
   return p;
+}
+
+double Trajectory::TimeAtStation(double s) const {
+  const auto& p = points;
+  if (p.empty()) return std::numeric_limits<double>::infinity();
+  if (p.front().s >= s) return p.front().t;
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    if (p[k].s >= s) {
+      const double f = (s - p[k - 1].s) / std::max(p[k].s - p[k - 1].s, 1e-12);
+      return p[k - 1].t + f * (p[k].t - p[k - 1].t);
+    }
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 }  // namespace turnlab

@@ -32,6 +32,10 @@ struct Trajectory {
 
   /// The state at time t [s] (see the header comment for interpolation and clamping).
   TrajectoryPoint At(double t) const;
+  /// The time [s, absolute] at which the samples first reach station `s` [m], linear between
+  /// samples; the first sample's time when it is already past `s`; +infinity when they never
+  /// reach it (e.g. a plan that stops short of it).
+  double TimeAtStation(double s) const;
 };
 
 /// Samples the motion s(t) given by `station_at` (returning s, v, a, jerk at t) along `path`

@@ -573,7 +573,7 @@ struct IcmpPlanner::Impl {
       out.feasible = true;
       if (j >= 0) {
         const LaneCrossing& cj = (*o.lanes)[snap.vehicles[j].lane];
-        out.t_clear_j = cj.crosses ? TimeAt(traj, cj.ego_out) : snap.t;
+        out.t_clear_j = cj.crosses ? traj.TimeAtStation(cj.ego_out) : snap.t;
       }
       out.trajectory = std::move(traj);
       out.cost = s.r.cost;
@@ -607,20 +607,6 @@ struct IcmpPlanner::Impl {
     const double d_up = v0 * t_up + 0.5 * a * t_up * t_up;
     if (length <= d_up) return 2.0 * length / (v0 + std::sqrt(v0 * v0 + 2.0 * a * length));
     return t_up + (length - d_up) / vm;
-  }
-
-  // time [s, absolute] at which the trajectory reaches station s (+inf if never)
-  static double TimeAt(const Trajectory& traj, double s) {
-    const auto& p = traj.points;
-    if (p.empty()) return kInf;
-    if (p.front().s >= s) return p.front().t;
-    for (std::size_t k = 1; k < p.size(); ++k) {
-      if (p[k].s >= s) {
-        const double f = (s - p[k - 1].s) / std::max(p[k].s - p[k - 1].s, 1e-12);
-        return p[k - 1].t + f * (p[k].t - p[k - 1].t);
-      }
-    }
-    return kInf;
   }
 
   // how much later [s] the quintic must reach its end so that every obstacle has cleared its lane
@@ -677,7 +663,7 @@ struct IcmpPlanner::Impl {
       const LaneCrossing& c = lanes[o.lane];
       if (!c.crosses || cleared[o.lane]) continue;
       const double t_clear = pred.TimeAtStation(oi, c.lane_out + o.box.length);
-      const double t_in = TimeAt(traj, c.ego_in);
+      const double t_in = traj.TimeAtStation(c.ego_in);
       if (t_in < t_clear + opt.t_pet_min_s) {
         return "PET to obstacle " + std::to_string(o.id) + ": ego enters lane " +
                std::to_string(o.lane) + " at " + Fmt(t_in - snap.t) + " s, it clears at " +
@@ -694,7 +680,7 @@ struct IcmpPlanner::Impl {
       if (!c.crosses || cleared[w.lane]) continue;
       const double v = std::max(w.state.speed, 0.1);
       const double t_arrive = snap.t + std::max(c.lane_in - w.s, 0.0) / v;
-      const double t_out = TimeAt(traj, c.ego_out);
+      const double t_out = traj.TimeAtStation(c.ego_out);
       if (t_out + opt.t_pet_min_s > t_arrive) {
         return "PET to later vehicle " + std::to_string(w.id) + ": ego leaves lane " +
                std::to_string(w.lane) + " at " + Fmt(t_out - snap.t) + " s, it arrives at " +
@@ -720,7 +706,7 @@ struct IcmpPlanner::Impl {
     ttc.stop_below_s = opt.ttc_min_s;
     // only up to D: the plan's stretch beyond the exit line is not part of the crossing
     // the samples up to D only (MinTtcAlong reads the samples, not the path)
-    const double d_time = TimeAt(traj, traj.path.length() - kExitExtension);
+    const double d_time = traj.TimeAtStation(traj.path.length() - kExitExtension);
     Trajectory to_d;
     for (const TrajectoryPoint& p : traj.points) {
       if (to_d.points.size() >= 2 && p.t > d_time) break;

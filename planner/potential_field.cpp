@@ -23,20 +23,6 @@ std::string Fmt(double x) {
   return os.str();
 }
 
-// time [s, absolute] at which the trajectory reaches station s (+inf if never)
-double TimeAtStation(const Trajectory& traj, double s) {
-  const auto& p = traj.points;
-  if (p.empty()) return kInf;
-  if (p.front().s >= s) return p.front().t;
-  for (std::size_t k = 1; k < p.size(); ++k) {
-    if (p[k].s >= s) {
-      const double f = (s - p[k - 1].s) / std::max(p[k].s - p[k - 1].s, 1e-12);
-      return p[k - 1].t + f * (p[k].t - p[k - 1].t);
-    }
-  }
-  return kInf;
-}
-
 // distance [m] to a standstill from (v, a) braking with the strongest jerk into a_min
 double StoppingDistance(double v, double a, const SpeedLimits& lim) {
   constexpr double h = 0.01;
@@ -325,7 +311,7 @@ PlanResult PotentialFieldPlanner::Plan(const PlanningSnapshot& snap) {
   if (go && !committed_ && !in_zone && !snap.vehicles.empty()) {
     std::vector<VehicleBox> boxes;
     for (const auto& v : snap.vehicles) boxes.push_back(v.box);
-    const double d_time = TimeAtStation(result.trajectory, intersection_.exit_line_s());
+    const double d_time = result.trajectory.TimeAtStation(intersection_.exit_line_s());
     Trajectory to_d;
     for (const TrajectoryPoint& p : result.trajectory.points) {
       if (to_d.points.size() >= 2 && p.t > d_time) break;
@@ -390,7 +376,7 @@ PlanResult PotentialFieldPlanner::Plan(const PlanningSnapshot& snap) {
     CandidateRecord rec;
     rec.vehicle_id = v.id;
     rec.lane = v.lane;
-    const double t_enter = TimeAtStation(result.trajectory, lane.ego_in_s) - snap.t;
+    const double t_enter = result.trajectory.TimeAtStation(lane.ego_in_s) - snap.t;
     const double rear = v.s - v.box.length;
     const double t_clear = rear >= lane.zone_out_s ? 0.0
                            : cv[i].speed > 0.1     ? (lane.zone_out_s - rear) / cv[i].speed

@@ -1,6 +1,8 @@
 // The turnlab command line, run as a user would: exit codes, messages, outputs.
 #include <gtest/gtest.h>
 
+#include "tests/app/cli_support.h"
+
 #include <sys/wait.h>
 #include <array>
 #include <cstdio>
@@ -13,31 +15,10 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result Cli(const std::string& args) {
-  const std::string cmd = std::string(TURNLAB_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using turnlab::testing::Cli;
+using turnlab::testing::Result;
+using turnlab::testing::Shell;
+using turnlab::testing::Slurp;
 
 class CliTest : public ::testing::Test {
  protected:

@@ -1,7 +1,9 @@
 // `turnlab run --video`, `turnlab render RUN_DIR`, run as a user would: the MP4 ffprobe sees,
 // live and from-logs frames identical, bad flags and malformed run folders exit 2.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include "tests/app/cli_support.h"
 
 #include <sys/wait.h>
 #include <array>
@@ -16,32 +18,10 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result Shell(const std::string& cmd) {
-  Result r;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-Result Cli(const std::string& args) { return Shell(std::string(TURNLAB_CLI) + " " + args); }
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using turnlab::testing::Cli;
+using turnlab::testing::Result;
+using turnlab::testing::Shell;
+using turnlab::testing::Slurp;
 
 const std::string kScenario = std::string(TURNLAB_SOURCE_DIR) + "/assets/scenarios/default.yaml";
 

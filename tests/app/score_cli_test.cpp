@@ -1,7 +1,9 @@
 // turnlab score RUN_DIR, run as a user would: re-scoring a run folder, --write, bad folders.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tests/app/cli_support.h"
 
 #include <array>
 #include <cstdio>
@@ -14,31 +16,10 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result Cli(const std::string& args) {
-  const std::string cmd = std::string(TURNLAB_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using turnlab::testing::Cli;
+using turnlab::testing::Result;
+using turnlab::testing::Shell;
+using turnlab::testing::Slurp;
 
 class ScoreCliTest : public ::testing::Test {
  protected:
