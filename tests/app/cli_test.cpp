@@ -1,5 +1,6 @@
 // The turnlab command line, run as a user would: exit codes, messages, outputs.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "tests/app/cli_support.h"
 
@@ -25,7 +26,8 @@ class CliTest : public ::testing::Test {
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
            ("turnlab_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(getpid()));  // a folder of its own, also beside another test run
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

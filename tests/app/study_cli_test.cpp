@@ -1,6 +1,7 @@
 // turnlab study / study merge, run as a user would: reproducible results, shards that merge into
 // the unsharded study, resumption, bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 #include "tests/app/cli_support.h"
@@ -41,7 +42,8 @@ class StudyCli : public ::testing::Test {
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
            ("turnlab_study_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(getpid()));  // a folder of its own, also beside another test run
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     std::ofstream(dir_ / "small.yaml") << kStudy;
