@@ -1,8 +1,9 @@
-// turnlab study STUDY.yaml / turnlab study merge DIR...: runs a study's scenarios x planners in
-// parallel processes, one record per finished run, and builds the study's tables, figures and
-// report from the records (docs/studies.md). A process per run isolates the runs: a crash or an
-// abort in one becomes that run's "error" record, and a study interrupted at any point keeps
-// every record already written, so a rerun only does what is missing.
+// turnlab study / track STUDY.yaml and their merge: runs a study's scenarios x planners in
+// parallel run processes, one record per finished run, and builds the study's tables, figures
+// and report from the records (docs/studies.md). The run processes isolate the runs from the
+// study: a crash or an abort in one becomes that run's "error" record (and its process is
+// replaced), and a study interrupted at any point keeps every record already written, so a rerun
+// only does what is missing.
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,7 +16,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
