@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "sim/csv_table.h"
+
 namespace turnlab::app {
 namespace {
 
@@ -19,99 +21,10 @@ using Json = nlohmann::ordered_json;
 
 constexpr double kEps = 1e-6;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) throw BadInput(p.string() + ": cannot be read (not a finished run folder?)");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-// A CSV file with a header row, fields addressed by column name; errors name file and line.
-class Csv {
- public:
-  Csv(const fs::path& path) : path_(path.string()), text_(Slurp(path)) {
-    std::size_t pos = 0;
-    int line = 0;
-    while (pos < text_.size()) {
-      std::size_t end = text_.find('\n', pos);
-      if (end == std::string::npos) end = text_.size();
-      std::string_view l(text_.data() + pos, end - pos);
-      if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-      ++line;
-      pos = end + 1;
-      if (l.empty()) continue;
-      std::vector<std::string_view> fields;
-      std::size_t a = 0;
-      while (true) {
-        const std::size_t b = l.find(',', a);
-        fields.push_back(l.substr(a, b == std::string_view::npos ? l.size() - a : b - a));
-        if (b == std::string_view::npos) break;
-        a = b + 1;
-      }
-      if (header_.empty()) {
-        header_ = fields;
-        continue;
-      }
-      if (fields.size() != header_.size()) {
-        Fail(line, "expected " + std::to_string(header_.size()) + " fields, got " +
-                       std::to_string(fields.size()));
-      }
-      rows_.push_back(std::move(fields));
-      lines_.push_back(line);
-    }
-    if (header_.empty()) Fail(1, "empty file, expected a header row");
-  }
-
-  std::size_t rows() const { return rows_.size(); }
-  /// Index of column `name`; throws naming the header line when it is missing.
-  std::size_t Column(std::string_view name) const {
-    for (std::size_t i = 0; i < header_.size(); ++i) {
-      if (header_[i] == name) return i;
-    }
-    Fail(1, "missing column " + std::string(name));
-  }
-  double Number(std::size_t row, std::size_t col) const {
-    const std::string_view s = rows_[row][col];
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) {
-      Fail(lines_[row], "column " + std::string(header_[col]) + ": \"" + std::string(s) +
-                            "\" is not a finite number");
-    }
-    return v;
-  }
-  int Integer(std::size_t row, std::size_t col) const {
-    const std::string_view s = rows_[row][col];
-    int v = 0;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || end != s.data() + s.size()) {
-      Fail(lines_[row], "column " + std::string(header_[col]) + ": \"" + std::string(s) +
-                            "\" is not an integer");
-    }
-    return v;
-  }
-  int Line(std::size_t row) const { return lines_[row]; }
-  std::string Text(std::size_t row, std::size_t col) const { return std::string(rows_[row][col]); }
-  /// Throws unless the rows' values in `col` never decrease (times).
-  void RequireSorted(std::size_t col) const {
-    for (std::size_t r = 1; r < rows_.size(); ++r) {
-      if (Number(r, col) < Number(r - 1, col)) {
-        Fail(lines_[r], "column " + std::string(header_[col]) + " goes back in time");
-      }
-    }
-  }
-  [[noreturn]] void Fail(int line, const std::string& what) const {
-    throw BadInput(path_ + ":" + std::to_string(line) + ": " + what);
-  }
-
- private:
-  std::string path_;
-  std::string text_;
-  std::vector<std::string_view> header_;
-  std::vector<std::vector<std::string_view>> rows_;
-  std::vector<int> lines_;
-};
+// The run folder's files: read and split by sim/csv_table.h, whose RunFolderError is bad input
+// (exit 2, as std::invalid_argument) like BadInput.
+using sim::CsvTable;
+std::string Slurp(const fs::path& p) { return sim::ReadRunFile(p); }
 
 // Reads numbered fields of a VisitFields struct from a JSON object (missing keys keep defaults).
 struct JsonReader {
@@ -169,7 +82,7 @@ SceneInfo ReadSceneJson(const fs::path& path) {
 }
 
 std::vector<EgoRow> ReadEgo(const fs::path& path) {
-  const Csv csv(path);
+  const CsvTable csv(path);
   const std::size_t t = csv.Column("t"), x = csv.Column("x"), y = csv.Column("y"),
                     speed = csv.Column("speed");
   const char* names[] = {"chassis", "wheel_fl", "wheel_fr", "wheel_rl", "wheel_rr"};
@@ -206,7 +119,7 @@ std::vector<EgoRow> ReadEgo(const fs::path& path) {
 }
 
 std::vector<TrackRow> ReadTracks(const fs::path& path) {
-  const Csv csv(path);
+  const CsvTable csv(path);
   const std::size_t id = csv.Column("track_id"), ms = csv.Column("timestamp_ms"),
                     x = csv.Column("x"), y = csv.Column("y"), vx = csv.Column("vx"),
                     vy = csv.Column("vy"), psi = csv.Column("psi_rad"),
@@ -223,7 +136,7 @@ std::vector<TrackRow> ReadTracks(const fs::path& path) {
 }
 
 std::vector<DriverRow> ReadDrivers(const fs::path& path) {
-  const Csv csv(path);
+  const CsvTable csv(path);
   const std::size_t t = csv.Column("t"), id = csv.Column("track_id"),
                     decision = csv.Column("decision"), a_c = csv.Column("a_c");
   csv.RequireSorted(t);

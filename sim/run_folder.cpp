@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "sim/csv_table.h"
 #include "sim/scenario_loader.h"
 
 namespace turnlab::sim {
@@ -20,98 +21,6 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f)
-    throw RunFolderError(p.string() + ": cannot be read (missing: not a finished run folder?)");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-// A CSV file with a header row, fields addressed by column name; errors name file and line.
-class Csv {
- public:
-  explicit Csv(const fs::path& path) : path_(path.string()), text_(Slurp(path)) {
-    std::size_t pos = 0;
-    int line = 0;
-    while (pos < text_.size()) {
-      std::size_t end = text_.find('\n', pos);
-      if (end == std::string::npos) end = text_.size();
-      std::string_view l(text_.data() + pos, end - pos);
-      if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
-      ++line;
-      pos = end + 1;
-      if (l.empty()) continue;
-      std::vector<std::string_view> fields;
-      for (std::size_t a = 0;;) {
-        const std::size_t b = l.find(',', a);
-        fields.push_back(l.substr(a, b == std::string_view::npos ? l.size() - a : b - a));
-        if (b == std::string_view::npos) break;
-        a = b + 1;
-      }
-      if (header_.empty()) {
-        header_ = fields;
-        continue;
-      }
-      if (fields.size() != header_.size()) {
-        Fail(line, "expected " + std::to_string(header_.size()) + " fields, got " +
-                       std::to_string(fields.size()));
-      }
-      rows_.push_back(std::move(fields));
-      lines_.push_back(line);
-    }
-    if (header_.empty()) Fail(1, "empty file, expected a header row");
-  }
-
-  std::size_t rows() const { return rows_.size(); }
-  std::size_t Column(std::string_view name) const {
-    for (std::size_t i = 0; i < header_.size(); ++i) {
-      if (header_[i] == name) return i;
-    }
-    Fail(1, "missing column " + std::string(name));
-  }
-  double Number(std::size_t row, std::size_t col) const {
-    const std::string_view s = rows_[row][col];
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) {
-      Fail(lines_[row], "column " + std::string(header_[col]) + ": \"" + std::string(s) +
-                            "\" is not a finite number");
-    }
-    return v;
-  }
-  int Integer(std::size_t row, std::size_t col) const {
-    const std::string_view s = rows_[row][col];
-    int v = 0;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || end != s.data() + s.size()) {
-      Fail(lines_[row], "column " + std::string(header_[col]) + ": \"" + std::string(s) +
-                            "\" is not an integer");
-    }
-    return v;
-  }
-  bool Flag(std::size_t row, std::size_t col) const {
-    const int v = Integer(row, col);
-    if (v != 0 && v != 1) {
-      Fail(lines_[row], "column " + std::string(header_[col]) + ": expected 0 or 1");
-    }
-    return v == 1;
-  }
-  std::string Text(std::size_t row, std::size_t col) const { return std::string(rows_[row][col]); }
-  int Line(std::size_t row) const { return lines_[row]; }
-  [[noreturn]] void Fail(int line, const std::string& what) const {
-    throw RunFolderError(path_ + ":" + std::to_string(line) + ": " + what);
-  }
-
- private:
-  std::string path_;
-  std::string text_;
-  std::vector<std::string_view> header_;
-  std::vector<std::vector<std::string_view>> rows_;
-  std::vector<int> lines_;
-};
 
 world::Decision ParseDecision(const std::string& s, const std::function<void(std::string)>& fail) {
   if (s == "none") return world::Decision::kNone;
@@ -145,7 +54,7 @@ int LineOfKey(const std::string& text, const std::string& key) {
 // ---------------------------------------------------------------------------------------------
 
 void ReadSummary(const fs::path& path, RunLog& log) {
-  const std::string text = Slurp(path);
+  const std::string text = ReadRunFile(path);
   const std::string where = path.string();
   Json j;
   try {
@@ -200,7 +109,7 @@ void ReadSummary(const fs::path& path, RunLog& log) {
 }
 
 void ReadEgo(const fs::path& path, RunLog& log) {
-  const Csv csv(path);
+  const CsvTable csv(path);
   auto col = [&](std::string_view n) { return csv.Column(n); };
   const std::size_t t = col("t"), x = col("x"), y = col("y"), yaw = col("yaw"),
                     speed = col("speed"), accel = col("accel"), yaw_rate = col("yaw_rate"),
@@ -253,12 +162,12 @@ void ReadEgo(const fs::path& path, RunLog& log) {
 /// tracks.csv (poses) joined row by row with drivers.csv (driver memory): both list the active
 /// vehicles of every recording instant in the same order.
 void ReadVehicles(const fs::path& tracks_path, const fs::path& drivers_path, RunLog& log) {
-  const Csv tracks(tracks_path);
+  const CsvTable tracks(tracks_path);
   const std::size_t id = tracks.Column("track_id"), ms = tracks.Column("timestamp_ms"),
                     x = tracks.Column("x"), y = tracks.Column("y"), vx = tracks.Column("vx"),
                     vy = tracks.Column("vy"), psi = tracks.Column("psi_rad"),
                     length = tracks.Column("length"), width = tracks.Column("width");
-  const Csv drivers(drivers_path);
+  const CsvTable drivers(drivers_path);
   auto dc = [&](std::string_view n) { return drivers.Column(n); };
   const std::size_t d_id = dc("track_id"), d_lane = dc("lane"), d_s = dc("s"),
                     d_speed = dc("speed"), d_accel = dc("accel"), d_decision = dc("decision"),
@@ -320,7 +229,7 @@ void ReadVehicles(const fs::path& tracks_path, const fs::path& drivers_path, Run
 double NumberOrInf(const Json& j) { return j.is_null() ? kInf : j.get<double>(); }
 
 void ReadPlans(const fs::path& path, RunLog& log) {
-  const std::string text = Slurp(path);
+  const std::string text = ReadRunFile(path);
   std::istringstream in(text);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {

@@ -14,16 +14,10 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "sim/csv_table.h"  // RunFolderError
 #include "sim/run_log.h"
 
 namespace turnlab::sim {
-
-/// A run folder that cannot be read back. what() is "FILE:LINE: what was expected" (":LINE"
-/// left out when the problem is not on one line, e.g. a missing file).
-class RunFolderError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 /// Reads the run folder `dir` written by WriteRunOutputs (sim/outputs.h). Throws RunFolderError
 /// for a missing or unreadable file, a malformed CSV row or JSON line, a missing column or key,
