@@ -1,9 +1,12 @@
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(app_sources)
   add_executable(turnlab ${app_sources})
-  target_link_libraries(turnlab PRIVATE turnlab_sim turnlab_render turnlab_warnings)
+  target_link_libraries(turnlab PRIVATE turnlab_study turnlab_datasets turnlab_replay
+                        turnlab_warnings)
   if(TARGET CLI11::CLI11)
     target_link_libraries(turnlab PRIVATE CLI11::CLI11)
   endif()
-  target_compile_definitions(turnlab PRIVATE TURNLAB_ASSETS_DIR="${TURNLAB_ASSETS_DIR}")
+  # The figures scripts the study commands run (python3 -c TEXT), compiled in.
+  turnlab_embed_files(turnlab app/embedded_scripts_data.inc ${TURNLAB_ROOT}/scripts/study_figures.py
+                      ${TURNLAB_ROOT}/scripts/track_figures.py)
 endif()

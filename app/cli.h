@@ -9,16 +9,18 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/error.h"
+
 namespace turnlab::app {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitRunError = 1;
 inline constexpr int kExitBadInput = 2;
 
-/// Thrown for input a user must fix; main() prints the message and exits 2.
-class BadInput : public std::invalid_argument {
+/// A flag or argument a user must fix; main() prints the message and exits 2.
+class BadInput : public InputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using InputError::InputError;
 };
 
 using Action = std::function<int()>;

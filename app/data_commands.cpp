@@ -13,8 +13,8 @@
 #include "app/cli.h"
 #include "common/atomic_file.h"
 #include "common/random.h"
-#include "planner/gmm.h"
-#include "sim/naturalistic_data.h"
+#include "datasets/naturalistic_data.h"
+#include "planner/icmp/gmm.h"
 
 namespace turnlab::app {
 namespace {
@@ -61,17 +61,17 @@ struct SynthFlags {
 };
 
 int RunSynth(const SynthFlags& f) {
-  sim::SynthOptions options;
+  datasets::SynthOptions options;
   options.count = f.count;
   options.seed = static_cast<std::uint64_t>(f.seed);
   options.max_runs = f.max_runs;
-  sim::SynthStats stats;
-  const auto rows = sim::Synthesize(options, &stats, [](const sim::SynthStats& s) {
+  datasets::SynthStats stats;
+  const auto rows = datasets::Synthesize(options, &stats, [](const datasets::SynthStats& s) {
     if (s.runs % 20 == 0) {
       std::fprintf(stderr, "synth: %d runs, %d interactions\n", s.runs, s.rows);
     }
   });
-  WriteFileAtomic(f.out, sim::InteractionsCsv(rows));
+  WriteFileAtomic(f.out, datasets::InteractionsCsv(rows));
   int per_group[3][2] = {{0, 0}, {0, 0}, {0, 0}};
   for (const auto& r : rows) ++per_group[FlowGroup(r.flow_rate_vph)][r.following ? 1 : 0];
   std::printf(
@@ -122,7 +122,7 @@ int RunFit(const FitFlags& f) {
     }
     filters.push_back({text.substr(0, eq), text.substr(eq + 1)});
   }
-  const sim::CsvColumns table = sim::LoadCsvColumns(f.data, dims, filters);
+  const datasets::CsvColumns table = datasets::LoadCsvColumns(f.data, dims, filters);
 
   planner::GmmFitOptions options;
   options.components = f.components;

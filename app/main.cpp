@@ -4,7 +4,7 @@
 #include <exception>
 
 #include "app/cli.h"
-#include "sim/scenario_loader.h"
+#include "common/error.h"
 
 int main(int argc, char** argv) {
   using namespace turnlab::app;
@@ -25,10 +25,8 @@ int main(int argc, char** argv) {
   if (!action) return kExitOk;
   try {
     return action();
-  } catch (const turnlab::sim::ScenarioError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {  // BadInput and argument checks of the libraries
+  } catch (const std::invalid_argument& e) {  // turnlab::InputError (common/error.h) and the
+                                              // argument checks of the libraries
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {

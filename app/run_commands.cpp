@@ -5,12 +5,16 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "app/cli.h"
-#include "app/run_scene.h"
+#include "app/render_flags.h"
 #include "common/atomic_file.h"
+#include "eval/metrics.h"
+#include "logs/outputs.h"
+#include "replay/run_scene.h"
 #include "sim/embedded_scenarios.h"
-#include "sim/outputs.h"
 #include "sim/scenario_loader.h"
 #include "sim/simulation.h"
 
@@ -26,6 +30,31 @@ struct RunFlags {
   RenderFlags render;  // --video, --frames, --camera, --size, --fps
 };
 
+std::string Join(const std::vector<std::string>& items, const char* separator) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+std::string EmbeddedNames() {
+  std::vector<std::string> names;
+  for (const auto n : sim::EmbeddedScenarioNames())
+    names.emplace_back("embedded:" + std::string(n));
+  return Join(names, ", ");
+}
+
+// The scenario a command names: embedded:NAME for a built-in scenario (so a binary alone runs
+// one), else a file.
+sim::Scenario LoadScenarioArgument(const std::string& argument) {
+  constexpr std::string_view kPrefix = "embedded:";
+  if (argument.rfind(kPrefix, 0) != 0) return sim::LoadScenarioFile(argument);
+  const std::string name = argument.substr(kPrefix.size());
+  for (const auto n : sim::EmbeddedScenarioNames()) {
+    if (n == name) return sim::LoadEmbeddedScenario(name);
+  }
+  throw BadInput(argument + ": no such built-in scenario; expected one of " + EmbeddedNames());
+}
+
 // Applies command-line overrides to a loaded scenario; bad values are bad input.
 void ApplyOverrides(sim::Scenario& s, const RunFlags& f) {
   if (f.planner) s.planner.name = *f.planner;
@@ -33,13 +62,12 @@ void ApplyOverrides(sim::Scenario& s, const RunFlags& f) {
   if (f.duration) s.duration_s = *f.duration;
   const auto names = sim::PlannerNames();
   if (std::find(names.begin(), names.end(), s.planner.name) == names.end()) {
-    std::string known;
-    for (const auto& n : names) known += " " + n;
-    throw BadInput("--planner " + s.planner.name + ": expected one of" + known);
+    throw BadInput("--planner " + s.planner.name + ": expected one of " + Join(names, ", "));
   }
   if (const auto errors = s.Validate(); !errors.empty()) {
     throw BadInput("after command-line overrides: " + errors.front());
   }
+  if (s.planner.name == "icmp") sim::IcmpConflictModels(s);  // a user's models load (exit 2)
 }
 
 // Simulates `scenario`, writes its outputs (scene.json first, for rendering) into `out`, and
@@ -52,10 +80,10 @@ int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out,
   }
   const sim::RunLog log = sim::RunScenario(scenario);
   std::filesystem::create_directories(out);
-  WriteFileAtomic(out / "scene.json", SceneJson(scenario));
-  auto files = sim::WriteRunOutputs(log, out);
+  WriteFileAtomic(out / "scene.json", replay::SceneJson(scenario));
+  auto files = logs::WriteRunOutputs(log, out);
   files.insert(files.begin(), out / "scene.json");
-  const sim::TimingStats timing = sim::PlannerTiming(log);
+  const eval::TimingStats timing = eval::PlannerTiming(log);
   std::printf("%s: %s (%s) with planner %s, seed %d, %.1f s simulated\n", scenario.name.c_str(),
               std::string(sim::ToString(log.status)).c_str(), log.message.c_str(),
               log.planner.c_str(), scenario.seed, log.end_time);
@@ -80,8 +108,12 @@ int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out,
 void AddRunCommands(CLI::App& app, Action& action) {
   auto flags = std::make_shared<RunFlags>();
   CLI::App* run = app.add_subcommand("run", "Simulate a scenario and write its outputs");
-  run->add_option("scenario", flags->scenario, "Scenario file (YAML)")->required();
-  run->add_option("--planner", flags->planner, "Planner, overriding the scenario's");
+  run->add_option(
+         "scenario", flags->scenario,
+         "Scenario file (YAML), or embedded:NAME for a built-in one (" + EmbeddedNames() + ")")
+      ->required();
+  run->add_option("--planner", flags->planner,
+                  "Planner, overriding the scenario's: " + Join(sim::PlannerNames(), ", "));
   run->add_option("--seed", flags->seed, "Seed, overriding the scenario's")
       ->check(CLI::Range(0, 2147483647));
   run->add_option("--duration", flags->duration, "Simulated seconds before a timeout")
@@ -90,7 +122,7 @@ void AddRunCommands(CLI::App& app, Action& action) {
   AddRenderFlags(*run, flags->render);
   run->callback([&action, flags] {
     action = [flags] {
-      sim::Scenario scenario = sim::LoadScenarioFile(flags->scenario);
+      sim::Scenario scenario = LoadScenarioArgument(flags->scenario);
       ApplyOverrides(scenario, *flags);
       const std::filesystem::path out = flags->out.empty()
                                             ? std::filesystem::path("out") / scenario.name
@@ -104,7 +136,8 @@ void AddRunCommands(CLI::App& app, Action& action) {
   validate->add_option("scenario", *validate_path, "Scenario file (YAML)")->required();
   validate->callback([&action, validate_path] {
     action = [validate_path] {
-      const sim::Scenario s = sim::LoadScenarioFile(*validate_path);
+      const sim::Scenario s = LoadScenarioArgument(*validate_path);
+      sim::IcmpConflictModels(s);  // a user's conflict-point models load (exit 2)
       std::printf(
           "%s: valid scenario \"%s\" (seed %d, %.0f s, planner %s, %g veh/h, %zu listed "
           "vehicles)\n",

@@ -1,4 +1,4 @@
-// turnlab score RUN_DIR: recomputes a run's metrics (sim/metrics.h, docs/metrics.md) from its
+// turnlab score RUN_DIR: recomputes a run's metrics (eval/metrics.h, docs/metrics.md) from its
 // folder without simulating, prints them, and with --write replaces the "metrics" object of the
 // folder's summary.json.
 #include <cmath>
@@ -12,8 +12,8 @@
 
 #include "app/cli.h"
 #include "common/atomic_file.h"
-#include "sim/metrics.h"
-#include "sim/run_folder.h"
+#include "eval/metrics.h"
+#include "logs/run_folder.h"
 
 namespace turnlab::app {
 namespace {
@@ -25,8 +25,8 @@ struct ScoreFlags {
 };
 
 // Prints the columns, one per line, then the per-vehicle PETs and the prediction records.
-void PrintMetrics(const sim::RunMetrics& m) {
-  for (const auto& [name, value] : m.Columns()) {
+void PrintMetrics(const eval::RunMetrics& m) {
+  for (const auto& [name, value, count] : m.Columns()) {
     if (std::isnan(value)) {
       std::printf("  %-20s -\n", name.c_str());
     } else {
@@ -52,7 +52,7 @@ void PrintMetrics(const sim::RunMetrics& m) {
 }
 
 // Replaces the "metrics" object of DIR/summary.json, keeping every other key and their order.
-void WriteMetrics(const std::filesystem::path& dir, const sim::RunMetrics& m) {
+void WriteMetrics(const std::filesystem::path& dir, const eval::RunMetrics& m) {
   const std::filesystem::path path = dir / "summary.json";
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
@@ -61,7 +61,7 @@ void WriteMetrics(const std::filesystem::path& dir, const sim::RunMetrics& m) {
   if (j.is_discarded() || !j.is_object()) {
     throw BadInput(path.string() + ": not a valid JSON object");
   }
-  j["metrics"] = nlohmann::ordered_json::parse(sim::MetricsJson(m));
+  j["metrics"] = nlohmann::ordered_json::parse(eval::MetricsJson(m));
   WriteFileAtomic(path, j.dump(2) + "\n");
 }
 
@@ -77,10 +77,10 @@ void AddScoreCommands(CLI::App& app, Action& action) {
   score->add_flag("--json", flags->json, "Print the metrics as the JSON object of summary.json");
   score->callback([&action, flags] {
     action = [flags] {
-      const sim::RunLog log = sim::ReadRunFolder(flags->dir);
-      const sim::RunMetrics m = sim::ComputeMetrics(log);
+      const sim::RunLog log = logs::ReadRunFolder(flags->dir);
+      const eval::RunMetrics m = eval::ComputeMetrics(log);
       if (flags->json) {
-        std::printf("%s\n", sim::MetricsJson(m).c_str());
+        std::printf("%s\n", eval::MetricsJson(m).c_str());
       } else {
         std::printf("%s: %s with planner %s, %s, %.1f s\n", flags->dir.c_str(),
                     log.scenario.name.c_str(), log.planner.c_str(),

@@ -5,6 +5,7 @@
 // replaced), and a study interrupted at any point keeps every record already written, so a rerun
 // only does what is missing.
 #include <poll.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,17 +20,19 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "app/cli.h"
-#include "app/run_scene.h"
+#include "app/render_flags.h"
 #include "common/atomic_file.h"
-#include "planner/icmp_planner.h"
-#include "sim/outputs.h"
+#include "logs/outputs.h"
+#include "planner/icmp/icmp_planner.h"
+#include "replay/run_scene.h"
 #include "sim/simulation.h"
-#include "sim/study.h"
-#include "sim/study_report.h"
-#include "sim/track_report.h"
+#include "study/study.h"
+#include "study/study_report.h"
+#include "study/track_report.h"
 
 namespace turnlab::app {
 namespace {
@@ -115,29 +118,29 @@ fs::path RecordPath(const fs::path& out, const std::string& id) {
 
 // The body of one run's process: simulate, score, write the record (and the logs of the case
 // run, or of every run with --keep-logs).
-void RunOne(const sim::StudyRun& run, const fs::path& out, bool keep_logs, bool is_case) {
-  sim::RunRecord record;
+void RunOne(const study::StudyRun& run, const fs::path& out, bool keep_logs, bool is_case) {
+  study::RunRecord record;
   try {
     const sim::RunLog log = sim::RunScenario(run.resolved);
-    record = sim::MakeRunRecord(run, log);
+    record = study::MakeRunRecord(run, log);
     for (const auto& [dir, wanted] :
          {std::pair{out / "case", is_case}, std::pair{out / "runs" / run.id, keep_logs}}) {
       if (!wanted) continue;
       fs::create_directories(dir);
-      WriteFileAtomic(dir / "scene.json", SceneJson(run.resolved));
-      sim::WriteRunOutputs(log, dir);
+      WriteFileAtomic(dir / "scene.json", replay::SceneJson(run.resolved));
+      logs::WriteRunOutputs(log, dir);
     }
   } catch (const std::exception& e) {
-    record = sim::FailedRunRecord(run, e.what());
+    record = study::FailedRunRecord(run, e.what());
   }
-  WriteFileAtomic(RecordPath(out, run.id), sim::RecordJson(record));
+  WriteFileAtomic(RecordPath(out, run.id), study::RecordJson(record));
 }
 
 // Whether the record of `run` exists and says it did not fail.
-bool RecordOk(const fs::path& out, const sim::StudyRun& run) {
+bool RecordOk(const fs::path& out, const study::StudyRun& run) {
   const fs::path p = RecordPath(out, run.id);
   if (!fs::exists(p)) return false;
-  const sim::RunRecord r = sim::ParseRecordJson(ReadText(p), p.string());
+  const study::RunRecord r = study::ParseRecordJson(ReadText(p), p.string());
   for (const auto& [k, v] : r.row) {
     if (k == "status" && v == "error") return false;
   }
@@ -155,11 +158,11 @@ struct Worker {
 // Runs `runs` in `jobs` worker processes; returns how many failed. A worker runs one run after
 // another (so it reuses its memory), and a worker that dies (crash, abort, kill) turns its run
 // into an "error" record and is replaced.
-int RunPool(const std::vector<sim::StudyRun>& runs, const fs::path& out, int jobs, bool keep_logs,
-            const sim::StudyCase& figure_case, Progress& progress) {
+int RunPool(const std::vector<study::StudyRun>& runs, const fs::path& out, int jobs, bool keep_logs,
+            const study::StudyCase& figure_case, Progress& progress) {
   std::signal(SIGPIPE, SIG_IGN);  // a dead worker's pipe must not kill the study
   std::vector<Worker> workers;
-  const auto is_case = [&](const sim::StudyRun& run) {
+  const auto is_case = [&](const study::StudyRun& run) {
     return !figure_case.planner.empty() && run.cell == figure_case.cell &&
            run.scenario == figure_case.scenario && run.planner == figure_case.planner &&
            run.point == 0;
@@ -180,7 +183,7 @@ int RunPool(const std::vector<sim::StudyRun>& runs, const fs::path& out, int job
       close(up[0]);
       int index = 0;
       while (read(down[0], &index, sizeof(index)) == static_cast<ssize_t>(sizeof(index))) {
-        const sim::StudyRun& run = runs[static_cast<std::size_t>(index)];
+        const study::StudyRun& run = runs[static_cast<std::size_t>(index)];
         RunOne(run, out, keep_logs, is_case(run));
         const char done = 1;
         if (write(up[1], &done, 1) != 1) break;
@@ -194,12 +197,12 @@ int RunPool(const std::vector<sim::StudyRun>& runs, const fs::path& out, int job
   std::size_t next = 0;
   int failed = 0;
   const auto finish = [&](Worker& w, bool died, int status) {
-    const sim::StudyRun& run = runs[static_cast<std::size_t>(w.current)];
+    const study::StudyRun& run = runs[static_cast<std::size_t>(w.current)];
     if (died && !fs::exists(RecordPath(out, run.id))) {
       const std::string why = WIFSIGNALED(status) ? "the run's process died of signal " +
                                                         std::to_string(WTERMSIG(status))
                                                   : "the run's process exited without a record";
-      WriteFileAtomic(RecordPath(out, run.id), sim::RecordJson(sim::FailedRunRecord(run, why)));
+      WriteFileAtomic(RecordPath(out, run.id), study::RecordJson(study::FailedRunRecord(run, why)));
     }
     const bool ok = RecordOk(out, run);
     failed += ok ? 0 : 1;
@@ -256,54 +259,80 @@ int RunPool(const std::vector<sim::StudyRun>& runs, const fs::path& out, int job
 }
 
 // Every record in the study folder `dir`, checked against the study's run ids.
-std::vector<sim::RunRecord> ReadRecords(const fs::path& dir) {
-  std::vector<sim::RunRecord> records;
+std::vector<study::RunRecord> ReadRecords(const fs::path& dir) {
+  std::vector<study::RunRecord> records;
   if (!fs::is_directory(dir / "runs")) return records;
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir / "runs")) {
     if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  for (const auto& f : files) records.push_back(sim::ParseRecordJson(ReadText(f), f.string()));
+  for (const auto& f : files) records.push_back(study::ParseRecordJson(ReadText(f), f.string()));
   return records;
 }
 
-// A figures script of scripts/, from the source tree beside the assets.
-fs::path Script(const char* name) {
-  return fs::path(TURNLAB_ASSETS_DIR).parent_path() / "scripts" / name;
+// The figures scripts of scripts/, compiled in: {"study_figures", R"turnlab_embed(...)..."}, ...
+struct EmbeddedScript {
+  std::string_view name;
+  std::string_view text;
+};
+constexpr EmbeddedScript kScripts[] = {
+#include "app/embedded_scripts_data.inc"
+};
+
+std::string_view ScriptText(std::string_view name) {
+  for (const auto& s : kScripts) {
+    if (s.name == name) return s.text;
+  }
+  throw std::logic_error("no embedded script " + std::string(name));
 }
 
-// Runs a figures script on the study folder; a missing script or matplotlib is a warning.
-void RunFiguresScript(const char* name, const fs::path& dir, const std::string& args = "") {
-  const fs::path script = Script(name);
+// Runs `argv` (argv[0] looked up on the PATH unless it holds a slash) with no shell between, so
+// no character of a path can become a command; returns its exit status, or -1 when it could not
+// be started or was killed.
+int RunProgram(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Runs the figures script `name` on the study folder with `python3 -c TEXT DIR ARGS...`; a
+// missing interpreter or matplotlib is a warning, the tables stay.
+void RunFiguresScript(std::string_view name, const fs::path& dir,
+                      const std::vector<std::string>& args = {}) {
   // Debian's interpreter, where python3-matplotlib lives, before any other on the PATH
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = python + " '" + script.string() + "' '" + dir.string() + "'" +
-                          (args.empty() ? "" : " ") + args;
-  if (!fs::exists(script)) {
-    std::fprintf(stderr, "warning: %s not found: no figures\n", script.string().c_str());
-  } else if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "warning: the figures script failed (%s): tables written, no figures\n",
-                 cmd.c_str());
+  std::vector<std::string> argv = {python, "-c", std::string(ScriptText(name)), dir.string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  if (RunProgram(argv) != 0) {
+    std::fprintf(stderr, "warning: the figures script %s.py failed: tables written, no figures\n",
+                 std::string(name).c_str());
   }
 }
 
 // Writes the study's tables, figures and report from the records in `dir`.
-void BuildOutputs(const fs::path& dir, const sim::StudySpec& spec, bool figures, bool track) {
-  const std::vector<sim::RunRecord> records = ReadRecords(dir);
-  WriteFileAtomic(dir / "results.csv", sim::ResultsCsv(records));
-  WriteFileAtomic(dir / "timing.csv", sim::TimingCsv(records));
-  WriteFileAtomic(dir / "samples.csv", sim::SamplesCsv(records));
-  WriteFileAtomic(dir / "cycles.csv", sim::CyclesCsv(records));
-  WriteFileAtomic(dir / "table.md", sim::StudyTables(spec, records));
-  WriteFileAtomic(dir / "track.csv", sim::TrackCsv(spec, records));
-  WriteFileAtomic(dir / "track.md", sim::TrackTables(spec, records));
+void BuildOutputs(const fs::path& dir, const study::StudySpec& spec, bool figures, bool track) {
+  const std::vector<study::RunRecord> records = ReadRecords(dir);
+  WriteFileAtomic(dir / "results.csv", study::ResultsCsv(records));
+  WriteFileAtomic(dir / "timing.csv", study::TimingCsv(records));
+  WriteFileAtomic(dir / "samples.csv", study::SamplesCsv(records));
+  WriteFileAtomic(dir / "cycles.csv", study::CyclesCsv(records));
+  WriteFileAtomic(dir / "table.md", study::StudyTables(spec, records));
+  WriteFileAtomic(dir / "track.csv", study::TrackCsv(spec, records));
+  WriteFileAtomic(dir / "track.md", study::TrackTables(spec, records));
   if (figures) {
     // Fig. 12 needs the case run, which a study without `case` does not keep
-    RunFiguresScript(
-        "study_figures.py", dir,
-        fs::exists(dir / "case" / "drivers.csv") ? "" : "--only fig13,fig14,fig15,fig16");
-    if (track) RunFiguresScript("track_figures.py", dir);
+    std::vector<std::string> only;
+    if (!fs::exists(dir / "case" / "drivers.csv")) only = {"--only", "fig13,fig14,fig15,fig16"};
+    RunFiguresScript("study_figures", dir, only);
+    if (track) RunFiguresScript("track_figures", dir);
   }
   std::vector<std::string> figure_files;
   if (fs::is_directory(dir / "figures")) {
@@ -314,7 +343,7 @@ void BuildOutputs(const fs::path& dir, const sim::StudySpec& spec, bool figures,
   }
   const std::string tables =
       ReadText(dir / "table.md") + (track ? "\n" + ReadText(dir / "track.md") : std::string());
-  WriteFileAtomic(dir / "report.html", sim::StudyReportHtml(spec, records, tables, figure_files));
+  WriteFileAtomic(dir / "report.html", study::StudyReportHtml(spec, records, tables, figure_files));
   std::printf(
       "study %s: %zu runs in %s: results.csv, timing.csv, samples.csv, cycles.csv, track.csv, "
       "table.md, track.md, %zu figures, report.html\n",
@@ -322,7 +351,7 @@ void BuildOutputs(const fs::path& dir, const sim::StudySpec& spec, bool figures,
 }
 
 // Prepares the study folder: the study file copied in, or the same one found there.
-void PrepareFolder(const fs::path& out, const sim::StudySpec& spec) {
+void PrepareFolder(const fs::path& out, const study::StudySpec& spec) {
   fs::create_directories(out / "runs");
   const fs::path copy = out / "study.yaml";
   if (fs::exists(copy)) {
@@ -338,21 +367,21 @@ void PrepareFolder(const fs::path& out, const sim::StudySpec& spec) {
 }
 
 int RunStudy(const StudyFlags& f) {
-  const sim::StudySpec spec = sim::LoadStudyFile(f.study);
-  std::vector<sim::StudyRun> runs = sim::ExpandStudy(spec);
+  const study::StudySpec spec = study::LoadStudyFile(f.study);
+  std::vector<study::StudyRun> runs = study::ExpandStudy(spec);
   if (f.track) {  // every plan checked by both vehicle models (docs/tracking.md)
     for (auto& r : runs) r.resolved.simulation.check_drivability = true;
   }
   const std::size_t total = runs.size();
   if (!f.shard.empty()) {
     const auto [i, n] = ParseShard(f.shard);
-    runs = sim::ShardOf(std::move(runs), i, n);
+    runs = study::ShardOf(std::move(runs), i, n);
   }
   const fs::path out = !f.out.empty() ? fs::path(f.out)
                        : f.track      ? fs::path("out") / "track" / spec.name
                                       : fs::path("out") / "studies" / spec.name;
   PrepareFolder(out, spec);
-  std::vector<sim::StudyRun> pending;
+  std::vector<study::StudyRun> pending;
   for (auto& r : runs) {
     if (!fs::exists(RecordPath(out, r.id))) pending.push_back(std::move(r));
   }
@@ -389,7 +418,7 @@ int MergeStudies(const MergeFlags& f) {
   }
   // the study file is read back from the copy, so relative scenario paths must still resolve:
   // they are resolved against the current folder
-  const sim::StudySpec spec = sim::LoadStudyText(
+  const study::StudySpec spec = study::LoadStudyText(
       text, (fs::path(f.dirs.front()) / "study.yaml").string(), fs::current_path());
   fs::create_directories(out / "runs");
   if (!fs::exists(out / "study.yaml")) WriteFileAtomic(out / "study.yaml", text);
@@ -397,7 +426,7 @@ int MergeStudies(const MergeFlags& f) {
   for (const auto& d : f.dirs) {
     if (fs::equivalent(fs::path(d), out)) continue;
     for (const auto& rec : ReadRecords(d)) {
-      WriteFileAtomic(RecordPath(out, rec.id), sim::RecordJson(rec));
+      WriteFileAtomic(RecordPath(out, rec.id), study::RecordJson(rec));
       ++copied;
     }
     if (fs::exists(fs::path(d) / "case") && !fs::exists(out / "case")) {

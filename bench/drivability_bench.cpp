@@ -1,4 +1,4 @@
-// Speed of the drivability check (DESIGN.md "The ICMP planner" step 8): one kinematic check of a
+// Speed of the drivability check (docs/design.md, ICMP step 8): one kinematic check of a
 // 10 s plan (100 pairs of eq. 17), one pair, and one Bullet rollout check of the same plan.
 #include <benchmark/benchmark.h>
 

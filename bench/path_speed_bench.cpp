@@ -1,13 +1,14 @@
-// Solve times of the ICMP path and speed stages (planner/bezier_path.h, planner/quintic_speed.h)
-// on the left turn of the tests: ego northbound at (2.75, -12), P_c near (-4, 1), D (-20, 2.75).
+// Solve times of the ICMP path and speed stages (planner/icmp/bezier_path.h,
+// planner/icmp/quintic_speed.h) on the left turn of the tests: ego northbound at (2.75, -12), P_c
+// near (-4, 1), D (-20, 2.75).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <vector>
 
 #include "common/angles.h"
-#include "planner/bezier_path.h"
-#include "planner/quintic_speed.h"
+#include "planner/icmp/bezier_path.h"
+#include "planner/icmp/quintic_speed.h"
 
 namespace {
 

@@ -16,7 +16,7 @@
 #include <memory>
 #include <vector>
 
-#include "planner/icmp_planner.h"
+#include "planner/icmp/icmp_planner.h"
 #include "sim/scenario_loader.h"
 #include "sim/simulation.h"
 

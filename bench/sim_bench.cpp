@@ -25,7 +25,7 @@ void BM_DefaultScenarioGap(benchmark::State& state) {
 BENCHMARK(BM_DefaultScenarioGap)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // The shipped scenario with simulation.check_drivability on: both vehicle models (kinematic
-// bicycle, Bullet rollout of the whole plan) check every new plan (sim/tracking.h).
+// bicycle, Bullet rollout of the whole plan) check every new plan (eval/tracking.h).
 void BM_DefaultScenarioGapCheckDrivability(benchmark::State& state) {
   turnlab::sim::Scenario s =
       turnlab::sim::LoadScenarioFile(TURNLAB_SOURCE_DIR "/assets/scenarios/default.yaml");

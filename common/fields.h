@@ -20,6 +20,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/format.h"
+
 namespace turnlab {
 
 /// Admissible interval of a numeric field; open or closed at either end.
@@ -107,12 +109,7 @@ class FieldValidator {
   const std::vector<std::string>& errors() const { return errors_; }
 
  private:
-  static std::string Format(double x) {
-    std::ostringstream os;
-    os.precision(12);
-    os << x;
-    return os.str();
-  }
+  static std::string Format(double x) { return FormatG(x, 12); }
   void Fail(const FieldInfo& f, const std::string& value, const std::string& expected) {
     errors_.push_back(prefix_ + std::string(f.name) + " = " + value + ": expected " + expected);
   }

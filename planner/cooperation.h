@@ -1,11 +1,11 @@
-// Cooperation criteria of the ICMP planner (paper §3.3, eqs. 3-5; DESIGN.md "The ICMP planner",
+// Cooperation criteria of the ICMP planner (paper §3.3, eqs. 3-5; docs/design.md, "ICMP planner",
 // step 4).
 //
 // Notation of the paper: d [m] is the distance along the lane from the oncoming vehicle's front
 // bumper to the conflict point P_c, v_s [m/s] its current speed, T_l [s] the ego's arrival time at
 // P_c counted from now, H [m/s^2] the cooperative-acceleration threshold (-0.15 m/s^2, §4.2).
 //
-// Equivalences (DESIGN.md step 4), for d > 0, v_s >= 0 and every T_l > 0, with T_p from
+// Equivalences (docs/design.md, ICMP step 4), for d > 0, v_s >= 0 and every T_l > 0, with T_p from
 // CooperationTimeRange and M = +infinity:
 //   PhysicalCooperativeAcceleration(d, v_s, T_l) > H  <=>  T_l < T_p;
 //   on v_s * T_l <= 2d (the vehicle need not stop before P_c): raw a_c > H  <=>  T_l < T_p;

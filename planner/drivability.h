@@ -1,4 +1,4 @@
-// Drivability check of the ICMP planner (paper §3.5.3, eq. 17; DESIGN.md "The ICMP planner"
+// Drivability check of the ICMP planner (paper §3.5.3, eq. 17; docs/design.md, "ICMP planner"
 // step 8). A plan is drivable when, for every adjacent pair of planned states (t_k, t_{k+1}),
 //   J*_k = min over admissible u of J(S(t_{k+1}), S^(t_{k+1}; S(t_k), u))          (eq. 17)
 // is within the thresholds. Times in seconds, world frame, the ego's rear-axle reference point
@@ -65,7 +65,8 @@ struct DrivabilityOptions {
   double speed_tol_mps = 0.10;         // [m/s] speed error threshold (kinematic)
   bool stop_at_first_failure = false;  // return at the first failing pair (kinematic)
   // [m] position error threshold of the Bullet rollout: the TTC check's box inflation (0.2 m,
-  // DESIGN.md step 9), so the executed car stays within the margin the collision check assumed
+  // docs/design.md, ICMP step 9), so the executed car stays within the margin the collision check
+  // assumed
   double bullet_position_tol_m = 0.20;
   // [rad] heading error threshold of the Bullet rollout: 0.2 m swing of the front bumper, 3.8 m
   // ahead of the rear axle

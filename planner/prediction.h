@@ -1,4 +1,4 @@
-// The prediction the ICMP checks use (DESIGN.md "The ICMP planner" step 7): the cooperating
+// The prediction the ICMP checks use (docs/design.md, ICMP step 7): the cooperating
 // vehicle decelerates at the constant threshold H from its current state until the ego has
 // cleared its lane (the weakest yield consistent with claim 1), then drives on by the IDM; the
 // others follow the IDM behind their leaders. The planner's own assumption, never the

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/format.h"
+
 namespace turnlab::planner {
 namespace {
 
@@ -15,21 +17,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
   throw std::invalid_argument("TimeToCollision: " + what);
 }
 
-std::string Num(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
-
 void CheckBox(const OrientedBox& box, const Vec2& velocity, const char* name) {
   if (!IsFinite(box.center) || !std::isfinite(box.yaw)) {
     Reject(std::string(name) + " has a non-finite pose");
   }
   if (!(std::isfinite(box.length) && box.length > 0.0 && std::isfinite(box.width) &&
         box.width > 0.0)) {
-    Reject(std::string(name) + " has size " + Num(box.length) + " x " + Num(box.width) +
-           ", expected finite numbers > 0 [m]");
+    Reject(std::string(name) + " has size " + FormatG(box.length, 17) + " x " +
+           FormatG(box.width, 17) + ", expected finite numbers > 0 [m]");
   }
   if (!IsFinite(velocity)) Reject(std::string("velocity of ") + name + " is not finite");
 }
@@ -52,9 +47,10 @@ double TimeToCollision(const OrientedBox& a, const Vec2& velocity_a, const Orien
                        const Vec2& velocity_b, double horizon, double inflate) {
   CheckBox(a, velocity_a, "box a");
   CheckBox(b, velocity_b, "box b");
-  if (!(horizon >= 0.0)) Reject("horizon = " + Num(horizon) + ", expected a number >= 0 [s]");
+  if (!(horizon >= 0.0))
+    Reject("horizon = " + FormatG(horizon, 17) + ", expected a number >= 0 [s]");
   if (!(std::isfinite(inflate) && inflate >= 0.0)) {
-    Reject("inflate = " + Num(inflate) + ", expected a finite number >= 0 [m]");
+    Reject("inflate = " + FormatG(inflate, 17) + ", expected a finite number >= 0 [m]");
   }
   // relative motion of b seen from a: p(tau) = p + w tau
   const Vec2 p = b.center - a.center;
@@ -112,8 +108,9 @@ MinTtc MinTtcAlong(const Trajectory& ego, const VehicleBox& ego_box, double ego_
     predict(t, others);
     if (others.size() != other_boxes.size()) {
       throw std::invalid_argument("MinTtcAlong: the prediction gave " +
-                                  std::to_string(others.size()) + " states at t = " + Num(t) +
-                                  " for " + std::to_string(other_boxes.size()) + " vehicles");
+                                  std::to_string(others.size()) +
+                                  " states at t = " + FormatG(t, 17) + " for " +
+                                  std::to_string(other_boxes.size()) + " vehicles");
     }
     ++result.steps;
     for (std::size_t i = 0; i < others.size(); ++i) {

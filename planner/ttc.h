@@ -1,4 +1,4 @@
-// Collision check of the ICMP planner (paper eq. 18, DESIGN.md "The ICMP planner" step 9):
+// Collision check of the ICMP planner (paper eq. 18, docs/design.md, ICMP step 9):
 // constant-velocity time to collision (TTC) of two oriented boxes, and its minimum along a
 // planned ego trajectory against predicted vehicles. Times in seconds, world frame.
 //

@@ -1,7 +1,7 @@
 // An off-screen OpenGL context rendered by Mesa's llvmpipe into a buffer in main memory.
 //
 // This class is the only place that knows OSMesa: an EGL (surfaceless) backend can replace it
-// with the same interface (OSMesa was removed upstream in Mesa 25.1, DEPENDENCIES.md).
+// with the same interface (OSMesa was removed upstream in Mesa 25.1, docs/dependencies.md).
 #pragma once
 
 #include <cstdint>

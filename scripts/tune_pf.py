@@ -7,7 +7,7 @@ Runs `turnlab run` on the held-out tuning scenarios (assets/scenarios/tuning/*.y
   2. runs with a severe conflict, PET < 1 s (fewer is better),
   3. timeouts (fewer is better),
   4. mean travel time over the completed runs (lower is better).
-PET per run is computed from tracks.csv as DESIGN.md "Metrics" defines it, on a 0.25 m grid:
+PET per run is computed from tracks.csv as docs/design.md "Metrics" defines it, on a 0.25 m grid:
 for each oncoming vehicle, the least time between one road user leaving a cell and the other
 entering it over the cells both footprints covered; the run's PET is the minimum over vehicles.
 
@@ -60,7 +60,7 @@ GRIDS = {
 
 CELL = 0.25  # [m] PET grid
 BOX = 16.0   # [m] half size of the region scored (the intersection box and its edges)
-PET_HORIZON = 8.0  # [s] PETs above this are "no conflict" (DESIGN.md)
+PET_HORIZON = 8.0  # [s] PETs above this are "no conflict" (docs/design.md, "Ego vehicle")
 
 
 def footprint_cells(x, y, yaw, length, width):

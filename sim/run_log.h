@@ -1,4 +1,4 @@
-// Everything a run records, in memory, before it is written out (sim/outputs.h) or scored.
+// Everything a run records, in memory, before it is written out (logs/outputs.h) or scored.
 #pragma once
 
 #include <array>
@@ -43,7 +43,7 @@ struct VehicleSample {
   world::DriverMemory memory;
 };
 
-/// Verdicts of both vehicle models on one plan (simulation.check_drivability; sim/tracking.h
+/// Verdicts of both vehicle models on one plan (simulation.check_drivability; eval/tracking.h
 /// counts how they agree).
 struct PlanDrivability {
   bool checked = false;  // false: checking off, fewer than two states, or the plan unchanged

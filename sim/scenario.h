@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "common/fields.h"
-#include "planner/gap_acceptance.h"
-#include "planner/icmp_planner.h"
-#include "planner/potential_field.h"
+#include "planner/baselines/gap_acceptance.h"
+#include "planner/baselines/potential_field.h"
+#include "planner/icmp/icmp_planner.h"
 #include "vehicles/vehicle_params.h"
 #include "world/intersection.h"
 #include "world/traffic.h"

@@ -14,6 +14,8 @@
 #include <system_error>
 #include <utility>
 
+#include "common/format.h"
+
 namespace turnlab::sim {
 
 std::string ScenarioDiagnostic::ToString() const {
@@ -47,7 +49,7 @@ std::vector<ScenarioDiagnostic> NonEmpty(std::vector<ScenarioDiagnostic> d) {
 }  // namespace
 
 ScenarioError::ScenarioError(std::vector<ScenarioDiagnostic> diagnostics)
-    : std::runtime_error(JoinDiagnostics(NonEmpty(diagnostics))),
+    : InputError(JoinDiagnostics(NonEmpty(diagnostics))),
       diagnostics_(NonEmpty(std::move(diagnostics))) {}
 
 namespace {
@@ -103,14 +105,6 @@ std::string Join(const std::vector<std::string>& items, std::string_view sep) {
     s += items[i];
   }
   return s;
-}
-
-std::string FormatNumber(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
 }
 
 /// "a number in [2.5, 5]" or, for integer fields, "an integer in [1, 6]".
@@ -472,9 +466,9 @@ std::vector<std::string> ExplicitVehicleRules(const Scenario& s) {
     const std::string prefix = "traffic.vehicles[" + std::to_string(i) + "].";
     if (v[i].distance_to_stop_line_m > s.intersection.approach_length_m) {
       errors.push_back(prefix +
-                       "distance_to_stop_line_m = " + FormatNumber(v[i].distance_to_stop_line_m) +
+                       "distance_to_stop_line_m = " + FormatG(v[i].distance_to_stop_line_m, 10) +
                        ": expected at most intersection.approach_length_m (" +
-                       FormatNumber(s.intersection.approach_length_m) + ")");
+                       FormatG(s.intersection.approach_length_m, 10) + ")");
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (v[j].lane != v[i].lane) continue;
@@ -484,7 +478,7 @@ std::vector<std::string> ExplicitVehicleRules(const Scenario& s) {
       const auto& back = i_ahead ? v[j] : v[i];
       if (back.distance_to_stop_line_m - front.distance_to_stop_line_m < front.length_m) {
         errors.push_back(prefix +
-                         "distance_to_stop_line_m = " + FormatNumber(v[i].distance_to_stop_line_m) +
+                         "distance_to_stop_line_m = " + FormatG(v[i].distance_to_stop_line_m, 10) +
                          ": overlaps traffic.vehicles[" + std::to_string(j) + "] in lane " +
                          std::to_string(v[i].lane) +
                          "; expected the vehicles of a lane at least a vehicle length apart");
@@ -640,11 +634,11 @@ std::string Code(std::string_view s) {
 std::string CompactRange(const Range& r) {
   const bool has_lo = std::isfinite(r.lo), has_hi = std::isfinite(r.hi);
   if (has_lo && has_hi) {
-    return std::string(r.lo_open ? "(" : "[") + FormatNumber(r.lo) + ", " + FormatNumber(r.hi) +
+    return std::string(r.lo_open ? "(" : "[") + FormatG(r.lo, 10) + ", " + FormatG(r.hi, 10) +
            (r.hi_open ? ")" : "]");
   }
-  if (has_lo) return std::string(r.lo_open ? "> " : ">= ") + FormatNumber(r.lo);
-  if (has_hi) return std::string(r.hi_open ? "< " : "<= ") + FormatNumber(r.hi);
+  if (has_lo) return std::string(r.lo_open ? "> " : ">= ") + FormatG(r.lo, 10);
+  if (has_hi) return std::string(r.hi_open ? "< " : "<= ") + FormatG(r.hi, 10);
   return "any";
 }
 
@@ -665,7 +659,7 @@ class ReferenceWriter {
   }
 
   void operator()(const FieldInfo& f, double& x) {
-    Add(f, "number", std::isnan(x) ? "drawn" : FormatNumber(x), CompactRange(f.range));
+    Add(f, "number", std::isnan(x) ? "drawn" : FormatG(x, 10), CompactRange(f.range));
   }
   void operator()(const FieldInfo& f, int& x) {
     Add(f, "integer", std::to_string(x), CompactRange(f.range));
@@ -776,12 +770,6 @@ std::string Quoted(std::string_view s) {
 }
 
 /// The shortest decimal text that reads back as exactly x.
-std::string ExactNumber(double x) {
-  char buf[40];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
-  return ec == std::errc() ? std::string(buf, end) : FormatNumber(x);
-}
-
 /// The saving visitor: `key: value` lines (block style, two spaces per level), or, with
 /// `flow`, `key: value` pairs joined by ", " for a flow map. NaN doubles are left out.
 class YamlWriter {
@@ -789,7 +777,7 @@ class YamlWriter {
   explicit YamlWriter(int depth = 0, bool flow = false) : depth_(depth), flow_(flow) {}
 
   void operator()(const FieldInfo& f, double& x) {
-    if (!std::isnan(x)) Put(f.name, ExactNumber(x));
+    if (!std::isnan(x)) Put(f.name, FormatExact(x));
   }
   void operator()(const FieldInfo& f, int& x) { Put(f.name, std::to_string(x)); }
   void operator()(const FieldInfo& f, bool& x) { Put(f.name, x ? "true" : "false"); }
@@ -809,7 +797,7 @@ class YamlWriter {
   void Extras(world::TrafficParams& traffic) {
     if (!traffic.lane_shares.empty()) {
       std::vector<std::string> shares;
-      for (const double x : traffic.lane_shares) shares.push_back(ExactNumber(x));
+      for (const double x : traffic.lane_shares) shares.push_back(FormatExact(x));
       out_ += Indent() + "lane_shares: [" + Join(shares, ", ") + "]\n";
     }
     if (!traffic.vehicles.empty()) {

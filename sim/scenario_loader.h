@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/error.h"
 #include "sim/scenario.h"
 
 namespace turnlab::sim {
@@ -34,7 +35,7 @@ struct ScenarioDiagnostic {
 /// A scenario file that cannot be used. what() is the first diagnostic as
 /// "FILE:LINE: FIELD: MESSAGE" (e.g. "s.yaml:12: intersection.lane_width_m = -3.5: expected a
 /// number in [2.5, 5]"), followed by the other diagnostics, if any, one per line.
-class ScenarioError : public std::runtime_error {
+class ScenarioError : public InputError {
  public:
   /// `diagnostics` must not be empty.
   explicit ScenarioError(std::vector<ScenarioDiagnostic> diagnostics);

@@ -4,13 +4,15 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <map>
 #include <stdexcept>
 
+#include "common/error.h"
 #include "common/random.h"
+#include "planner/baselines/gap_acceptance.h"
+#include "planner/baselines/potential_field.h"
 #include "planner/drivability.h"
-#include "planner/gap_acceptance.h"
-#include "planner/potential_field.h"
 #include "vehicles/bullet_world.h"
 #include "vehicles/tracking_controller.h"
 #include "world/traffic.h"
@@ -33,6 +35,22 @@ std::string_view ToString(RunStatus s) {
 
 std::vector<std::string> PlannerNames() { return {"icmp", "pf", "gap"}; }
 
+planner::ConflictModels IcmpConflictModels(const Scenario& scenario) {
+  const planner::IcmpOptions& o = scenario.planner.icmp;
+  if (o.conflict_model != "gmm") return {};
+  if (o.models.empty()) return planner::DefaultConflictModels();
+  std::filesystem::path dir = o.models;
+  // relative to the scenario file, unless the scenario is built in ("<embedded>/...")
+  if (dir.is_relative() && !scenario.source.empty() && scenario.source.front() != '<') {
+    dir = std::filesystem::path(scenario.source).parent_path() / dir;
+  }
+  try {
+    return planner::LoadConflictModels(dir);
+  } catch (const InputError& e) {
+    throw InputError("planner.icmp.models: " + std::string(e.what()));
+  }
+}
+
 std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Scenario& scenario,
                                               const world::Intersection& intersection) {
   if (name == "gap") {
@@ -43,10 +61,9 @@ std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Sce
                                                             scenario.planner.pf);
   }
   if (name == "icmp") {
-    const planner::IcmpOptions& o = scenario.planner.icmp;
-    return std::make_unique<planner::IcmpPlanner>(
-        intersection, scenario.ego.vehicle, scenario.ego.controller, o,
-        o.conflict_model == "gmm" ? planner::DefaultConflictModels() : planner::ConflictModels{});
+    return std::make_unique<planner::IcmpPlanner>(intersection, scenario.ego.vehicle,
+                                                  scenario.ego.controller, scenario.planner.icmp,
+                                                  IcmpConflictModels(scenario));
   }
   std::string known;
   for (const auto& n : PlannerNames()) known += " " + n;

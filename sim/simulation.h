@@ -1,4 +1,4 @@
-// The simulation loop (DESIGN.md "Data flow of one run"): fixed 100 Hz physics, 10 Hz planning
+// The simulation loop (docs/architecture.md, "One run"): fixed 100 Hz physics, 10 Hz planning
 // through the Planner interface, the recorder. It reads as a table of contents; the side
 // effects live in the physics step (Bullet), the controls, and the recorder.
 #pragma once
@@ -13,6 +13,12 @@
 #include "world/intersection.h"
 
 namespace turnlab::sim {
+
+/// The conflict-point models of the scenario's ICMP: none for conflict_model "nominal", the
+/// shipped ones when planner.icmp.models is empty, else that folder's (relative to the scenario
+/// file). Throws InputError "planner.icmp.models: FILE:LINE: field: what" for a missing
+/// or malformed model.
+planner::ConflictModels IcmpConflictModels(const Scenario& scenario);
 
 /// Names of the planners `MakePlanner` knows.
 std::vector<std::string> PlannerNames();

@@ -9,11 +9,33 @@ function(turnlab_add_test name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${TURNLAB_ROOT} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir common world vehicles planner sim render app)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# turnlab_folder_tests(DIR LIBS...): one test executable per DIR/*_test.cpp, named after the
+# folder and the file (planner/icmp/gmm_test.cpp -> planner_icmp_gmm_test). Tests mirror the
+# source folders and link only the module they test (and what it uses).
+function(turnlab_folder_tests dir)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  string(REPLACE "/" "_" prefix ${dir})
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    turnlab_add_test(${prefix}_${name} SOURCES ${src} LIBS ${ARG_LIBS})
+  endforeach()
+endfunction()
+
+turnlab_folder_tests(common LIBS turnlab_common)
+turnlab_folder_tests(world LIBS turnlab_world)
+turnlab_folder_tests(vehicles LIBS turnlab_vehicles)
+turnlab_folder_tests(planner LIBS turnlab_planner turnlab_planner_icmp)
+turnlab_folder_tests(planner/icmp LIBS turnlab_planner_icmp)
+turnlab_folder_tests(planner/baselines LIBS turnlab_planner_baselines)
+turnlab_folder_tests(sim LIBS turnlab_sim turnlab_logs)  # the run loop and what it writes
+turnlab_folder_tests(eval LIBS turnlab_eval turnlab_logs)  # metrics as summary.json holds them
+turnlab_folder_tests(logs LIBS turnlab_logs)
+turnlab_folder_tests(study LIBS turnlab_study)
+turnlab_folder_tests(datasets LIBS turnlab_datasets)
+turnlab_folder_tests(render LIBS turnlab_render)
+turnlab_folder_tests(replay LIBS turnlab_replay)
+add_subdirectory(app)
 
 # scripts/study_figures.py on a small generated study folder; Debian's python3-matplotlib lives
 # with /usr/bin/python3, which is preferred over other interpreters on the PATH.

@@ -11,7 +11,8 @@
 namespace turnlab::vehicles {
 namespace {
 
-constexpr double kControlDt = 0.01;  // [s] physics and control period (DESIGN.md: 100 Hz)
+constexpr double kControlDt =
+    0.01;  // [s] physics and control period (docs/design.md, "Conventions": 100 Hz)
 
 struct RolloutSteps {
   long long total = 0;       // control steps

@@ -1,7 +1,7 @@
 // Rollouts of the ego car driven by the TrackingController along a timed trajectory, with either
 // vehicle model behind the same signature: the Bullet raycast car (dynamics-aware validation,
-// DESIGN.md step 8) or the kinematic bicycle. Both run the controller at the physics rate
-// (100 Hz) and record states every record_dt.
+// docs/design.md, ICMP step 8) or the kinematic bicycle. Both run the controller at the physics
+// rate (100 Hz) and record states every record_dt.
 #pragma once
 
 #include <vector>

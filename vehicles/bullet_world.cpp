@@ -387,12 +387,13 @@ RaycastVehicle& BulletWorld::AddEgo(const VehicleParams& p, const VehicleState& 
   e.time = time();
   const double L = p.wheelbase_m;
   const double m = p.mass_kg;
-  // static sag: four springs of stiffness k per unit mass carry m*g (DEPENDENCIES.md)
+  // static sag: four springs of stiffness k per unit mass carry m*g (docs/dependencies.md)
   const double sag = std::min(kGravity / (4.0 * p.suspension_stiffness), p.suspension_max_travel_m);
   // wheel hard points relative to the centre of mass, so that the car rests at cg_height_m
   const double hard_z = p.wheel_radius_m + p.suspension_rest_length_m - sag - p.cg_height_m;
 
-  // chassis: body box offset in a compound so the centre of mass sits low (DESIGN.md)
+  // chassis: body box offset in a compound so the centre of mass sits low (docs/design.md, "Ego
+  // vehicle")
   const double body_h = p.height_m - RaycastVehicle::kBodyClearance;
   const btVector3 half(p.length_m / 2, p.width_m / 2, body_h / 2);
   e.body_box = std::make_unique<btBoxShape>(half);
@@ -424,7 +425,7 @@ RaycastVehicle& BulletWorld::AddEgo(const VehicleParams& p, const VehicleState& 
   e.chassis->setAngularVelocity(btVector3(0.0, 0.0, yaw_rate0));
   w.world->addRigidBody(e.chassis.get(), kEgoGroup, kGroundGroup | kBoxGroup);
 
-  // raycast vehicle (DEPENDENCIES.md settings)
+  // raycast vehicle (docs/dependencies.md settings)
   btRaycastVehicle::btVehicleTuning tuning;
   tuning.m_suspensionStiffness = p.suspension_stiffness;
   tuning.m_suspensionCompression = p.suspension_compression;

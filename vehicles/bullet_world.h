@@ -1,6 +1,6 @@
 // The physics world: Bullet's btDiscreteDynamicsWorld with a ground plane z = 0, one ego car
 // (vehicles/raycast_vehicle.h) and kinematic boxes for the oncoming vehicles, moved by the
-// traffic model (DESIGN.md "The ego vehicle"). World frame = turnlab's world frame (x east,
+// traffic model (docs/design.md, "Ego vehicle"). World frame = turnlab's world frame (x east,
 // y north) with z up. Fixed step (100 Hz by default, two 1/200 s substeps). Single-threaded:
 // the same creation order and inputs give bit-identical states.
 #pragma once

@@ -1,5 +1,5 @@
-// The ego car as a Bullet btRaycastVehicle (DESIGN.md "The ego vehicle", DEPENDENCIES.md). The
-// car is created and owned by a BulletWorld (vehicles/bullet_world.h); Bullet stays behind the
+// The ego car as a Bullet btRaycastVehicle (docs/design.md, "Ego vehicle", docs/dependencies.md).
+// The car is created and owned by a BulletWorld (vehicles/bullet_world.h); Bullet stays behind the
 // pimpl. World frame: x east, y north, z up; yaw counter-clockwise from +x.
 //
 // Chassis layout: the rigid body's origin is the centre of mass, on the centre line at the middle

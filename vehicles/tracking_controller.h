@@ -1,4 +1,4 @@
-// Trajectory-tracking controller of the ego car (DESIGN.md "The ego vehicle"): turns a timed
+// Trajectory-tracking controller of the ego car (docs/design.md, "Ego vehicle"): turns a timed
 // trajectory into Controls for the kinematic bicycle or the Bullet car.
 //
 // Lateral (rear-axle reference point, linearised pure pursuit with curvature feed-forward): with

@@ -1,4 +1,4 @@
-// Parameters of the ego car (a mid-size sedan by default, DESIGN.md "The ego vehicle") and of its
+// Parameters of the ego car (a mid-size sedan by default, docs/design.md, "Ego vehicle") and of its
 // trajectory-tracking controller. SI units; the reference point is the rear-axle centre.
 #pragma once
 
@@ -28,7 +28,7 @@ struct VehicleParams {
   double max_steer_rate_radps = 0.7;      // [rad/s] steering actuator rate at the road wheel
   double max_accel_mps2 = 3.0;            // [m/s^2] traction limit of the powertrain
   double max_decel_mps2 = 8.0;            // [m/s^2] service brake limit
-  // tyres and suspension (Bullet btRaycastVehicle; see DEPENDENCIES.md)
+  // tyres and suspension (Bullet btRaycastVehicle; see docs/dependencies.md)
   double tyre_friction = 1.0;               // [-] frictionSlip, acts as tyre mu
   double suspension_stiffness = 20.0;       // [1/s^2] per unit chassis mass
   double suspension_compression = 2.7;      // [1/s] damping per unit mass
@@ -44,7 +44,8 @@ struct VehicleParams {
   VehicleBox box() const { return {length_m, width_m}; }
   /// Offset from the rear axle to the footprint centre along the heading [m].
   double center_offset_m() const { return length_m / 2.0 - rear_overhang_m; }
-  /// Largest path curvature the steering can hold [1/m], with a 10 % margin (DESIGN.md step 5).
+  /// Largest path curvature the steering can hold [1/m], with a 10 % margin (docs/design.md, ICMP
+  /// step 5).
   double max_curvature() const;
 
   template <class V>

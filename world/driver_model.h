@@ -1,5 +1,5 @@
-// The yield/preempt driver model of oncoming vehicles (DESIGN.md "Driver model of oncoming
-// vehicles", after the paper's §4.2 and the decision tree of its ref. [19]).
+// The yield/preempt driver model of oncoming vehicles (docs/design.md, "World", the driver model of
+// oncoming vehicles, after the paper's §4.2 and the decision tree of its ref. [19]).
 //
 // A driver sees only the ego's observed state, delayed by its reaction time, and from it
 // perceives T_l, the time the ego needs to reach the crossing of the nominal left-turn path with
@@ -132,9 +132,9 @@ class EgoHistory {
 /// short of the distance.
 double TimeToTravel(double distance, double v, double a, double v_max);
 
-/// The physical cooperative acceleration ã_c (DESIGN.md): eq. 3, a_c = 2(d - v T) / T^2, while
-/// v T <= 2d, else -v^2 / (2d) (the vehicle must stop short). T = infinity gives -v^2 / (2d).
-/// d > 0 [m], v >= 0 [m/s].
+/// The physical cooperative acceleration ã_c (docs/design.md, "World"): eq. 3, a_c = 2(d - v T) /
+/// T^2, while v T <= 2d, else -v^2 / (2d) (the vehicle must stop short). T = infinity gives -v^2 /
+/// (2d). d > 0 [m], v >= 0 [m/s].
 double PhysicalCooperativeAccel(double d, double v, double t);
 
 }  // namespace turnlab::world

@@ -1,4 +1,5 @@
-// The Intelligent Driver Model (Treiber, Hennecke, Helbing 2000) with DESIGN.md defaults.
+// The Intelligent Driver Model (Treiber, Hennecke, Helbing 2000) with the defaults of
+// docs/design.md, "World".
 #pragma once
 
 #include <limits>

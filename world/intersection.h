@@ -1,4 +1,4 @@
-// The parametric four-leg intersection of DESIGN.md ("The world") and its left-turn geometry.
+// The parametric four-leg intersection of docs/design.md ("World") and its left-turn geometry.
 //
 // Frame: origin at the centre of the intersection, x east, y north. Right-hand traffic. The ego
 // approaches on the south leg heading north (+y) in approach lane `ego_lane` (0 = next to the

@@ -3,8 +3,8 @@
 //
 // Why a loader: libOSMesa exports the GL entry points itself, so GL_GLEXT_PROTOTYPES would link,
 // but a binary that also links libGL (glvnd) may resolve glFoo to libGL's dispatcher, where every
-// call is a no-op under OSMesa (DEPENDENCIES.md). Pointers from OSMesaGetProcAddress always reach
-// Mesa's dispatch for the current context, whatever else is linked.
+// call is a no-op under OSMesa (docs/dependencies.md). Pointers from OSMesaGetProcAddress always
+// reach Mesa's dispatch for the current context, whatever else is linked.
 #pragma once
 
 #include <GL/glcorearb.h>

@@ -7,13 +7,6 @@ turnlab_add_test(app_render_cli_test SOURCES render_cli_test.cpp LIBS turnlab_co
 add_dependencies(app_render_cli_test turnlab)
 target_compile_definitions(app_render_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")
 
-# The run-folder conversion, compiled from the app's source (the app is an executable).
-turnlab_add_test(app_run_scene_test SOURCES run_scene_test.cpp ${TURNLAB_ROOT}/app/run_scene.cpp
-                 LIBS turnlab_sim turnlab_render)
-if(TARGET CLI11::CLI11)
-  target_link_libraries(app_run_scene_test PRIVATE CLI11::CLI11)
-endif()
-
 turnlab_add_test(app_study_cli_test SOURCES study_cli_test.cpp LIBS turnlab_common)
 add_dependencies(app_study_cli_test turnlab)
 target_compile_definitions(app_study_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")

@@ -126,6 +126,81 @@ TEST_F(CliTest, RunWritesOutputsAndSameSeedGivesIdenticalTracks) {
             "track_id,frame_id,timestamp_ms,agent_type,x,y,vx,vy,psi_rad,length,width");
 }
 
+TEST_F(CliTest, BinaryCopiedAloneRunsTheEmbeddedDefaultWithTheSameLogs) {
+  // the copy finds no assets/ or scripts/ beside it: models and scenarios are compiled in
+  const fs::path alone = dir_ / "alone";
+  fs::create_directories(alone);
+  fs::copy_file(TURNLAB_CLI, alone / "turnlab");
+  const Result a =
+      Shell("cd " + alone.string() + " && ./turnlab run embedded:default --planner icmp --out out");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const std::string scenario = std::string(TURNLAB_SOURCE_DIR) + "/assets/scenarios/default.yaml";
+  const Result b = Cli("run " + scenario + " --planner icmp --out " + (dir_ / "b").string());
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  for (const char* f : {"tracks.csv", "ego.csv", "drivers.csv"}) {  // plans.jsonl holds wall times
+    EXPECT_EQ(Slurp(alone / "out" / f), Slurp(dir_ / "b" / f)) << f;
+  }
+  const Result bad = Cli("run embedded:nope");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("embedded:default"), std::string::npos) << bad.output;
+}
+
+TEST_F(CliTest, ScenarioNamesItsOwnConflictPointModels) {
+  // planner.icmp.models: the shipped models copied into a folder give the shipped results
+  const std::string src = TURNLAB_SOURCE_DIR;
+  fs::create_directories(dir_ / "models");
+  for (const char* m : {"leading.yaml", "following.yaml"}) {
+    fs::copy_file(src + "/assets/models/" + m, dir_ / "models" / m);
+  }
+  std::string text = Slurp(src + "/assets/scenarios/default.yaml");
+  const std::string planner = "planner:\n";
+  ASSERT_NE(text.find(planner), std::string::npos);
+  text.insert(text.find(planner) + planner.size(), "  icmp:\n    models: models\n");
+  const fs::path own = Write("own.yaml", text);
+  const Result a = Cli("run " + own.string() + " --out " + (dir_ / "a").string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const Result b =
+      Cli("run " + src + "/assets/scenarios/default.yaml --out " + (dir_ / "b").string());
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_EQ(Slurp(dir_ / "a" / "tracks.csv"), Slurp(dir_ / "b" / "tracks.csv"));
+  // a broken model is bad input naming the key and the file's line
+  std::ofstream(dir_ / "models" / "following.yaml", std::ios::trunc)
+      << "type: gaussian_mixture\nversion: 1\ncomponents: []\n";
+  for (const std::string& command :
+       {"validate " + own.string(), "run " + own.string() + " --out " + (dir_ / "c").string()}) {
+    const Result r = Cli(command);
+    EXPECT_EQ(r.exit_code, 2) << command << r.output;
+    EXPECT_NE(r.output.find("planner.icmp.models: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("following.yaml:3: components"), std::string::npos) << r.output;
+  }
+}
+
+TEST_F(CliTest, CommandsThatDoNotRenderNeverLoadOsmesa) {
+  // LD_DEBUG=libs prints every library the loader maps; libOSMesa (and LLVM) only on rendering
+  const std::string scenario = std::string(TURNLAB_SOURCE_DIR) + "/assets/scenarios/default.yaml";
+  const Result v = Shell("LD_DEBUG=libs " + std::string(TURNLAB_CLI) + " validate " + scenario);
+  ASSERT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_EQ(v.output.find("libOSMesa"), std::string::npos);
+  EXPECT_EQ(v.output.find("libLLVM"), std::string::npos);
+  const Result r = Shell("LD_DEBUG=libs " + std::string(TURNLAB_CLI) + " run " + scenario +
+                         " --duration 2 --out " + (dir_ / "r").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("libOSMesa"), std::string::npos);
+  // and a render does load it, on first use
+  const Result f =
+      Shell("LD_DEBUG=libs " + std::string(TURNLAB_CLI) + " render " + (dir_ / "r").string() +
+            " --frames " + (dir_ / "frames").string() + " --size 64x48 --fps 2");
+  ASSERT_EQ(f.exit_code, 0) << f.output.substr(f.output.size() > 2000 ? f.output.size() - 2000 : 0);
+  EXPECT_NE(f.output.find("libOSMesa"), std::string::npos);
+}
+
+TEST_F(CliTest, RunHelpListsThePlanners) {
+  const Result r = Cli("run --help");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("icmp, pf, gap"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("embedded:default"), std::string::npos) << r.output;
+}
+
 TEST_F(CliTest, DemoRunsTheEmbeddedScenarioAndSaysWhereItWrote) {
   const Result r = Cli("demo --out " + (dir_ / "demo").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -96,4 +96,30 @@ TEST_F(ScoreCliTest, MissingFolderExitsTwo) {
   EXPECT_NE(r.output.find("not a run folder"), std::string::npos) << r.output;
 }
 
+TEST_F(ScoreCliTest, FolderThatIsNotARunSaysSo) {
+  const fs::path d = *dir_ / "not_a_run";
+  fs::create_directories(d);
+  std::ofstream(d / "notes.txt") << "hello\n";
+  const Result r = Cli("score " + d.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not a run folder (no summary.json"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("before scenario.yaml existed"), std::string::npos) << r.output;
+}
+
+TEST_F(ScoreCliTest, JsonWritesCountsAsIntegersAndNoRepresentationNoise) {
+  const Result r = Cli("score " + (*dir_ / "run").string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto metrics = nlohmann::json::parse(r.output);
+  for (const char* count : {"collisions", "planner_cycles", "pred_records", "crossed"}) {
+    EXPECT_TRUE(metrics.at(count).is_number_integer()) << count << " = " << metrics.at(count);
+  }
+  EXPECT_TRUE(metrics.at("travel_time_s").is_number_float());
+  // 1137 * 0.01 is written 11.37, not 11.370000000000001: no 16- or 17-digit numbers
+  const std::string summary = Slurp(*dir_ / "run" / "summary.json");
+  for (const std::string& text : {r.output, summary}) {
+    EXPECT_EQ(text.find("0000000000"), std::string::npos) << text.substr(0, 400);
+    EXPECT_EQ(text.find("9999999999"), std::string::npos) << text.substr(0, 400);
+  }
+}
+
 }  // namespace

@@ -114,8 +114,8 @@ TEST(Cooperation, PhysicalBranchStopsAtTheConflictPoint) {
   EXPECT_DOUBLE_EQ(PhysicalCooperativeAcceleration(20.0, 0.0, 2.0), 10.0);
 }
 
-// ã_c(T_l) > H exactly when T_l < T_p (DESIGN.md step 4), for random (d, v_s, H, T_l); also the
-// raw form on v_s T_l <= 2d, and a_c(T_p) = H.
+// ã_c(T_l) > H exactly when T_l < T_p (docs/design.md, ICMP step 4), for random (d, v_s, H, T_l);
+// also the raw form on v_s T_l <= 2d, and a_c(T_p) = H.
 TEST(Cooperation, PhysicalAccelerationAboveThresholdExactlyWhenBeforeTp) {
   RandomStream rng(20261214);
   int checked = 0, skipped = 0, finite_tp = 0, yes = 0;

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "common/angles.h"
-#include "planner/bezier_path.h"
-#include "planner/quintic_speed.h"
+#include "planner/icmp/bezier_path.h"
+#include "planner/icmp/quintic_speed.h"
 #include "vehicles/kinematic_bicycle.h"
 
 namespace turnlab::planner {
@@ -403,7 +403,7 @@ TEST(Drivability, BulletFlagsArcOfRadius10At9MpsWhereTheCarDriftsBeyondTheMargin
 
 TEST(Drivability, BulletFlagsArcOfRadius10At11MpsBeyondTyreFriction) {
   // 11^2 / 10 = 12.1 m/s^2 of lateral acceleration, beyond the car's ~1 g (tyre_friction 1.0,
-  // DEPENDENCIES.md); the kinematic model finds it drivable (its pairs know no tyres), the
+  // docs/dependencies.md); the kinematic model finds it drivable (its pairs know no tyres), the
   // Bullet car slides out of the turn
   const Trajectory plan = LeftArc(10.0, 11.0, 6.0);
   EXPECT_TRUE(CheckDrivability(plan, VehicleParams{}).passed);

@@ -6,11 +6,15 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "planner/gap_acceptance.h"
-#include "sim/outputs.h"
+#include "logs/outputs.h"
+#include "planner/baselines/gap_acceptance.h"
 
 namespace turnlab::sim {
 namespace {
+using turnlab::logs::DriversCsv;
+using turnlab::logs::EgoCsv;
+using turnlab::logs::TracksCsv;
+using turnlab::logs::WriteRunOutputs;
 
 Scenario MediumFlow() {
   Scenario s;

@@ -1,0 +1,181 @@
+// The intended cooperative motion planner (ICMP) of the paper, §3, as read by docs/design.md,
+// "ICMP planner" steps 1-11. Each 10 Hz cycle it tries the leading oncoming vehicles as
+// cooperation candidates, in order of arrival. For candidate j it predicts conflict points with
+// the Gaussian mixtures (§3.4), plans a quartic Bezier path through each (§3.5.1) and a quintic
+// speed profile reaching it within j's cooperation time range T_p (eqs. 4-5, 16), checks
+// drivability (eq. 17) and time to collision (eq. 18), and takes the cheapest feasible
+// trajectory: GO, predicting that j yields (claim 1) and that the vehicles before it preempt.
+// With no feasible candidate it YIELDs: a comfortable stop at the hold point, re-planned next
+// cycle (claim 2).
+#pragma once
+
+#include <filesystem>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/fields.h"
+#include "common/random.h"
+#include "planner/drivability.h"
+#include "planner/icmp/bezier_path.h"
+#include "planner/icmp/gmm.h"
+#include "planner/icmp/quintic_speed.h"
+#include "planner/planner.h"
+#include "vehicles/vehicle_params.h"
+#include "world/idm.h"
+#include "world/intersection.h"
+
+namespace turnlab::planner {
+
+struct IcmpOptions {
+  // cooperation criteria (§3.3, §4.2)
+  double threshold_h_mps2 = -0.15;         // H [m/s^2]
+  double planning_margin_mps2 = 0.1;       // ΔH: T_e must be below T_p(H + ΔH) [m/s^2]
+  int max_candidates = 5;                  // leading candidates tried (§5.4)
+  double candidate_reaction_s = 1.0;       // a candidate must still stop comfortably after this [s]
+  double candidate_stop_decel_mps2 = 3.0;  // "comfortably" [m/s^2]
+  // conflict points (§3.4)
+  std::string conflict_model = "gmm";  // gmm: GMM conflict points; nominal: the nominal crossing
+  std::string models;       // folder of leading.yaml and following.yaml; empty: the shipped models
+  int conflict_points = 8;  // K per candidate (mean, quantiles, last P_c)
+  double crossing_band_m = 4.0;  // P_c within this of the nominal crossing along the lane
+  // timing and safety
+  double t_pet_min_s = 1.0;       // least post-encroachment time to obstacles [s]
+  double ttc_min_s = 1.5;         // TTC_min of eq. 18 [s]
+  double ttc_horizon_s = 5.0;     // TTC look-ahead [s]
+  double ttc_inflate_m = 0.2;     // box inflation [m]
+  double t_max_s = 15.0;          // T_max: longest T_e [s]
+  double v_c_min_mps = 2.0;       // never crawl through a lane [m/s]
+  double max_speed_mps = 12.0;    // speed bound of the plan [m/s]
+  double exit_speed_mps = 8.0;    // speed reached after P_c [m/s]
+  double hold_margin_m = 0.5;     // hold short of the first conflict zone by [m]
+  double min_lead_m = 4.0;        // P_c at least this far ahead of the ego [m]
+  double exit_join_m = 10.0;      // the path joins the exit lane this far past the exit line [m]
+  double mismatch_grace_s = 1.5;  // rolling safety starts this long after GO [s]
+  double replan_error_m = 0.5;    // a_0 from the previous plan while the tracking error is below
+  // the COBYLA polish adds nothing measurable over the golden-section refinement here (see
+  // docs/performance.md), so the loop leaves it off
+  SpeedOptions speed = [] {
+    SpeedOptions o;
+    o.polish = false;
+    o.time_grid = 12;
+    return o;
+  }();
+  // the curvature-bound (NLopt) branch of the path is the cycle's largest cost: a coarser
+  // constraint grid (every path is re-checked on the fine grid anyway) and a small budget
+  BezierPathOptions path = [] {
+    BezierPathOptions o;
+    o.max_evaluations = 10;
+    o.constraint_samples = 16;
+    return o;
+  }();
+  // eq. 17 with the checker's steer and speed comparisons (a pair restarts from the planned
+  // state, so position and heading alone miss steer-rate and traction excesses); the loop only
+  // needs to know whether a plan passes, so it stops at the first failing pair
+  DrivabilityOptions drivability = [] {
+    DrivabilityOptions d;
+    d.stop_at_first_failure = true;
+    return d;
+  }();
+  world::IdmParams prediction_idm;  // the planner's assumption about car following
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"threshold_h_mps2", "m/s^2", "cooperative-acceleration threshold H",
+                Range::Closed(-5.0, 5.0)},
+      threshold_h_mps2);
+    v(FieldInfo{"planning_margin_mps2", "m/s^2", "margin ΔH on T_p", Range::Closed(0.0, 2.0)},
+      planning_margin_mps2);
+    v(FieldInfo{"max_candidates", "", "cooperation candidates tried", Range::Closed(1, 20)},
+      max_candidates);
+    v(FieldInfo{"candidate_reaction_s", "s", "candidates must stop comfortably after this",
+                Range::Closed(0.0, 3.0)},
+      candidate_reaction_s);
+    v(FieldInfo{"candidate_stop_decel_mps2", "m/s^2", "comfortable stop of a candidate",
+                Range::Positive()},
+      candidate_stop_decel_mps2);
+    v(FieldInfo{"conflict_model",
+                "",
+                "conflict points from the GMMs or the nominal crossing",
+                Range::Any(),
+                {"gmm", "nominal"}},
+      conflict_model);
+    v(FieldInfo{"models", "",
+                "folder with the conflict-point models leading.yaml and following.yaml (turnlab "
+                "gmm fit), relative to the scenario file; empty: the shipped models"},
+      models);
+    v(FieldInfo{"conflict_points", "", "conflict points per candidate", Range::Closed(1, 32)},
+      conflict_points);
+    v(FieldInfo{"crossing_band_m", "m", "conflict points within this of the nominal crossing",
+                Range::Closed(0.0, 20.0)},
+      crossing_band_m);
+    v(FieldInfo{"t_pet_min_s", "s", "least post-encroachment time", Range::NonNegative()},
+      t_pet_min_s);
+    v(FieldInfo{"ttc_min_s", "s", "least time to collision (eq. 18)", Range::NonNegative()},
+      ttc_min_s);
+    v(FieldInfo{"ttc_horizon_s", "s", "TTC look-ahead", Range::Positive()}, ttc_horizon_s);
+    v(FieldInfo{"ttc_inflate_m", "m", "box inflation of the TTC check", Range::NonNegative()},
+      ttc_inflate_m);
+    v(FieldInfo{"t_max_s", "s", "longest time to the conflict point", Range::Positive()}, t_max_s);
+    v(FieldInfo{"v_c_min_mps", "m/s", "least speed at the conflict point", Range::Positive()},
+      v_c_min_mps);
+    v(FieldInfo{"max_speed_mps", "m/s", "speed bound of the plan", Range::Positive()},
+      max_speed_mps);
+    v(FieldInfo{"exit_speed_mps", "m/s", "speed reached after the conflict point",
+                Range::Positive()},
+      exit_speed_mps);
+    v(FieldInfo{"hold_margin_m", "m", "hold short of the first conflict zone by",
+                Range::NonNegative()},
+      hold_margin_m);
+    v(FieldInfo{"min_lead_m", "m", "conflict points at least this far ahead of the ego",
+                Range::Closed(0.5, 20.0)},
+      min_lead_m);
+    v(FieldInfo{"exit_join_m", "m", "the path joins the exit lane this far past the exit line",
+                Range::Closed(0.0, 30.0)},
+      exit_join_m);
+    v(FieldInfo{"mismatch_grace_s", "s", "rolling safety starts this long after GO",
+                Range::NonNegative()},
+      mismatch_grace_s);
+    v(FieldInfo{"replan_error_m", "m", "use the previous plan's acceleration below this error",
+                Range::NonNegative()},
+      replan_error_m);
+    v.Section("speed", "quintic speed planning (§3.5.2)", speed);
+    v.Section("path", "Bezier path planning (§3.5.1)", path);
+    v.Section("drivability", "drivability check (eq. 17)", drivability);
+    v.Section("prediction_idm", "car following the planner assumes", prediction_idm);
+  }
+};
+
+/// The two conflict-point models of §3.4 (leading and following vehicle).
+struct ConflictModels {
+  GaussianMixture leading;    // dims include v_l, b_l, dx, dy, v_s and the output d
+  GaussianMixture following;  // adds d_f, v_f
+};
+
+/// The shipped models (assets/models/leading.yaml, following.yaml, compiled into the binary).
+ConflictModels DefaultConflictModels();
+
+/// A user's models: `dir`/leading.yaml and `dir`/following.yaml, as `turnlab gmm fit` writes them
+/// (planner.icmp.models). Throws InputError naming the file, line and field of a missing
+/// or malformed model (LoadGmmYaml).
+ConflictModels LoadConflictModels(const std::filesystem::path& dir);
+
+class IcmpPlanner final : public Planner {
+ public:
+  /// `models` may be empty mixtures when options.conflict_model is "nominal". Throws
+  /// std::invalid_argument for invalid options or models without the needed dims.
+  IcmpPlanner(const world::Intersection& intersection, const vehicles::VehicleParams& vehicle,
+              const vehicles::ControllerParams& controller, const IcmpOptions& options,
+              ConflictModels models);
+  ~IcmpPlanner() override;
+  std::string_view name() const override { return "icmp"; }
+  PlanResult Plan(const PlanningSnapshot& snapshot) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace turnlab::planner

@@ -1,0 +1,79 @@
+// Decisions of the ICMP planner at the hold point (docs/design.md, ICMP steps 10-11): a car that
+// has crept past the hold point, but not into a lane, stops at the zone's edge rather than crossing
+// in front of an arriving vehicle.
+#include "planner/icmp/icmp_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "world/intersection.h"
+
+namespace turnlab::planner {
+namespace {
+
+struct HoldScene {
+  vehicles::VehicleParams vehicle;
+  vehicles::ControllerParams controller;
+  world::Intersection x{world::IntersectionParams{}, vehicle.box(), vehicle.rear_overhang_m};
+  IcmpOptions options = [] {
+    IcmpOptions o;
+    o.conflict_model = "nominal";
+    return o;
+  }();
+};
+
+// The ego standing (or creeping at `speed`) `past` metres beyond the hold point, and one
+// vehicle in lane 0 arriving at its conflict zone in `arrival` seconds at 12 m/s.
+PlanningSnapshot AtHold(const HoldScene& s, double past, double speed, double arrival) {
+  PlanningSnapshot snap;
+  snap.t = 10.0;
+  const double s_ego = s.x.hold_s(s.options.hold_margin_m) + past;
+  const PathPoint p = s.x.nominal_path().At(s_ego);
+  snap.ego.t = snap.t;
+  snap.ego.position = p.position;
+  snap.ego.yaw = p.heading;
+  snap.ego.speed = speed;
+  const world::OncomingLane& lane = s.x.oncoming_lanes().front();
+  OncomingObservation v;
+  v.id = 7;
+  v.lane = 0;
+  v.s = lane.zone_in_s - 12.0 * arrival;
+  v.box = VehicleBox{4.7, 1.85};
+  v.state.t = snap.t;
+  v.state.position = lane.PositionAt(v.s - v.box.length / 2.0);
+  v.state.yaw = std::atan2(lane.direction.y, lane.direction.x);
+  v.state.speed = 12.0;
+  snap.vehicles.push_back(v);
+  return snap;
+}
+
+TEST(IcmpPlanner, CreptPastTheHoldPointItStopsShortOfTheLaneInsteadOfCrossing) {
+  const HoldScene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  // 0.3 m past the hold point (its margin is 0.5 m): still out of the lane, creeping
+  const PlanResult r = planner.Plan(AtHold(s, 0.3, 0.02, 1.5));
+  EXPECT_EQ(r.decision, PlanDecision::kYield) << r.message;
+  ASSERT_FALSE(r.trajectory.empty());
+  const double zone_edge = s.x.oncoming_lanes().front().ego_in_s;
+  for (const auto& q : r.trajectory.points) EXPECT_LT(q.s, zone_edge) << "t = " << q.t;
+  EXPECT_NEAR(r.trajectory.points.back().speed, 0.0, 1e-6);
+}
+
+TEST(IcmpPlanner, CreepingAndStillAcceleratingAtTheZoneEdgeItStandsRatherThanCrosses) {
+  const HoldScene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  // a millimetre short of the zone's edge, still accelerating out of the creep: no quintic stop
+  // fits in the distance left, but the car can stand
+  PlanningSnapshot snap = AtHold(s, s.options.hold_margin_m - 0.049, 0.01, 1.5);
+  snap.ego.accel = 0.4;
+  const PlanResult r = planner.Plan(snap);
+  EXPECT_EQ(r.decision, PlanDecision::kYield) << r.message;
+  ASSERT_FALSE(r.trajectory.empty());
+  for (const auto& q : r.trajectory.points) {
+    EXPECT_LT(q.s, s.x.oncoming_lanes().front().ego_in_s) << "t = " << q.t;
+  }
+}
+
+}  // namespace
+}  // namespace turnlab::planner
