@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config git
   libbullet-dev libeigen3-dev libnlopt-cxx-dev libosmesa6-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libpng-dev libstb-dev libfreetype-dev fonts-dejavu-core
+  libpng-dev libfreetype-dev fonts-dejavu-core
   ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format
