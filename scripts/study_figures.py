@@ -14,7 +14,9 @@ Reads (layout of `turnlab study`, docs/studies.md):
     STUDY_DIR/case/         run folder of the Fig. 12 case: drivers.csv, scene.json (optional:
                             threshold_h_mps2), ego.csv (optional: the AV's speed)
 Writes STUDY_DIR/figures/:
-    fig12_case_cooperation.png  a_c and speed over time of the vehicles that interacted
+    fig12_case_cooperation.png  a_c and speed over time of the vehicles that interacted (the
+                                a_c axis within +-4 m/s^2, AC_AXIS_BOUND; samples beyond it as
+                                triangles on the edge, counted in the legend)
     fig13_pet.png               PET per flow group and planner (box + points)
     fig14_travel_time.png       travel time per flow group and planner (box + points)
     fig15_jerk.png              pooled signed jerk samples per flow group and planner (violin),
@@ -64,6 +66,14 @@ DEFAULT_H = -0.15  # [m/s^2] ICMP threshold H (paper eq. 4) when scene.json does
 JERK_THRESHOLD = 1.0  # [m/s^3] |jerk| above this counts in the share (paper 5.3.3)
 SEVERE_PET = 1.0  # [s] PET below this is a severe conflict (paper 5.3.1)
 MAX_POINTS = 400  # points drawn per box (a deterministic subsample beyond this)
+# Fig. 12's a_c axis: a_c = 2(d - v_s T_l)/T_l^2 (eq. 3) blows up as T_l -> 0 (1e7 m/s^2 in the
+# paper study's case run), so autoscaling would flatten every curve to zero. The axis spans the
+# 2nd-98th percentile of the samples (with 0 and H), padded, but never beyond +-AC_AXIS_BOUND:
+# the range of the paper's Fig. 12 (about -4..+4 m/s^2), which holds every acceleration the
+# driver model acts on (IDM a = 1, b = 1.5, yield_max_decel 3 m/s^2). Samples beyond the axis
+# are drawn as triangles on its edge and counted in the legend, not dropped silently.
+AC_AXIS_BOUND = 4.0  # [m/s^2]
+AC_AXIS_QUANTILES = (2.0, 98.0)  # [%]
 
 
 class InputError(Exception):
@@ -245,6 +255,20 @@ def medians_by_x(xs, ys):
         by.setdefault(x, []).append(y)
     keys = sorted(by)
     return keys, [float(np.median(by[k])) for k in keys]
+
+
+def ac_axis_limits(values, threshold_h, bound=AC_AXIS_BOUND, quantiles=AC_AXIS_QUANTILES):
+    """(low, high) of Fig. 12's a_c axis [m/s^2]: the robust range of the finite values, with 0
+    and H, padded by 8 % (at least 0.1 m/s^2), within +-bound (widened to show H if |H| is
+    larger). A few samples of any size do not move it (see AC_AXIS_BOUND)."""
+    finite = np.asarray([v for v in values if math.isfinite(v)], dtype=float)
+    lo, hi = min(0.0, threshold_h), max(0.0, threshold_h)
+    if finite.size:
+        q_lo, q_hi = np.percentile(finite, quantiles)
+        lo, hi = min(lo, float(q_lo)), max(hi, float(q_hi))
+    pad = max(0.08 * (hi - lo), 0.1)
+    bound = max(bound, 1.1 * abs(threshold_h))
+    return max(-bound, lo - pad), min(bound, hi + pad)
 
 
 def subsample(values, limit):
@@ -448,16 +472,28 @@ def fig16(study_dir, out_dir, dpi):
     return save(fig, out_dir, "fig16_cycle_time.png", dpi)
 
 
-def fig12(study_dir, out_dir, dpi):
-    tracks, threshold_h, ego = read_case(study_dir)
-    fig, (ax_ac, ax_v) = new_figure(height=6.0, rows=2)
+def draw_fig12(tracks, threshold_h, ego):
+    """The Fig. 12 figure: (fig, ax_ac, ax_v). a_c within ac_axis_limits, the values beyond it
+    as triangles on the axis edge; one legend for both panels, right of the axes."""
+    fig, (ax_ac, ax_v) = new_figure(width=8.0, height=6.0, rows=2)
     cmap = plt.get_cmap("tab10")
+    all_ac = [a for _, a_c, _ in tracks.values() for a in a_c if math.isfinite(a)]
+    lo, hi = ac_axis_limits(all_ac, threshold_h)
+    beyond = 0
     for k, (tid, (t, a_c, speed)) in enumerate(tracks.items()):
         color = cmap(k % 10)
-        ax_ac.plot(t, a_c, color=color, linewidth=1.4, label="vehicle %s" % tid)
+        ax_ac.plot(t, a_c, color=color, linewidth=1.4)
         ax_v.plot(t, speed, color=color, linewidth=1.4, label="vehicle %s" % tid)
+        with np.errstate(invalid="ignore"):  # NaN (undefined a_c) is neither above nor below
+            above, below = a_c > hi, a_c < lo
+        for mask, edge, marker in ((above, hi, "^"), (below, lo, "v")):
+            if mask.any():
+                ax_ac.scatter(t[mask], np.full(int(mask.sum()), edge), marker=marker, s=14,
+                              color=color, clip_on=False, zorder=4, linewidths=0)
+        beyond += int(above.sum() + below.sum())
     if ego is not None:
         ax_v.plot(ego[0], ego[1], color="black", linewidth=1.6, label="turning AV")
+    ax_ac.set_ylim(lo, hi)
     ax_ac.axhline(threshold_h, color="0.3", linestyle="--", linewidth=1)
     ax_ac.annotate("H = %g m/s$^2$" % threshold_h, (0.01, threshold_h),
                    xycoords=("axes fraction", "data"), xytext=(0, 3), textcoords="offset points",
@@ -470,8 +506,22 @@ def fig12(study_dir, out_dir, dpi):
     ax_v.set_xlabel("time [s]")
     for ax in (ax_ac, ax_v):
         ax.grid(alpha=0.3)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8, loc="best")
+    handles, _ = ax_v.get_legend_handles_labels()
+    if beyond:
+        top = max((abs(a) for a in all_ac), default=0.0)
+        handles.append(plt.Line2D(
+            [], [], color="0.4", marker="^", linestyle="",
+            label="a$_c$ beyond the axis:\n%d of %d samples\n(|a$_c$| up to %.3g m/s$^2$)"
+                  % (beyond, len(all_ac), top)))
+    if handles:  # outside the axes: the curves fill the whole time range
+        ax_ac.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8,
+                     borderaxespad=0.0, ncol=1 if len(handles) <= 14 else 2)
+    return fig, ax_ac, ax_v
+
+
+def fig12(study_dir, out_dir, dpi):
+    tracks, threshold_h, ego = read_case(study_dir)
+    fig, _, _ = draw_fig12(tracks, threshold_h, ego)
     return save(fig, out_dir, "fig12_case_cooperation.png", dpi)
 
 

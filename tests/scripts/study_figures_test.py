@@ -42,7 +42,7 @@ def write_csv(path, header, rows):
         w.writerows(rows)
 
 
-def make_study(folder, threshold_h=-0.2, with_cycles_in_samples=True):
+def make_study(folder, threshold_h=-0.2, with_cycles_in_samples=True, a_c_spike=None):
     """A study of 2 planners x 3 flow groups x 4 seeds, with closed-form values.
 
     results.csv: PET = 1 + seed/2 (+1 for pf), travel time = 10 + seed (+3 for pf); one run
@@ -50,7 +50,8 @@ def make_study(folder, threshold_h=-0.2, with_cycles_in_samples=True):
     samples.csv: 20 jerk samples per run, jerk = 1.5 sin(k) (share |jerk| > 1 is 9/20 per run),
     one cycle sample per (run, oncoming count 0..3), ms = 2 + n (icmp) or 0.1 (pf).
     case/: three tracks; 4 and 7 interact at some time, 5 never does; a_c is -999 before
-    track 4 interacts.
+    track 4 interacts. With a_c_spike, track 7's a_c is that value at t = 3.0-3.2 s (as eq. 3
+    gives when T_l -> 0) and its negative at t = 5.0 s.
     """
     os.makedirs(os.path.join(folder, "case"), exist_ok=True)
     header = ["run_id", "scenario", "cell", "seed", "flow_rate_vph", "flow_group", "planner",
@@ -91,8 +92,13 @@ def make_study(folder, threshold_h=-0.2, with_cycles_in_samples=True):
         drivers.append(["%.2f" % t, 5, 1, 30 + 13 * t, 13, 0.0, "none", 0, 0, "-999.0000", -1,
                         0, 0])
         inter7 = 1 if 2.0 <= t <= 4.0 else 0
+        a_c7 = 0.2 - 0.1 * t
+        if a_c_spike is not None and 30 <= step <= 32:
+            a_c7 = a_c_spike
+        if a_c_spike is not None and step == 50:
+            a_c7 = -a_c_spike
         drivers.append(["%.2f" % t, 7, 2, 50 + 11 * t, 11, 0.0, "preempt", inter7, 1,
-                        "%.4f" % (0.2 - 0.1 * t), 4.0, 0, 0])
+                        "%.4f" % a_c7, 4.0, 0, 0])
     write_csv(os.path.join(folder, "case", "drivers.csv"),
               ["t", "track_id", "lane", "s", "speed", "accel", "decision", "interacting",
                "committed", "a_c", "t_l", "released", "braking_for_ego"], drivers)
@@ -254,6 +260,82 @@ class StudyFiguresReadingTest(unittest.TestCase):
     def test_flow_groups_and_planners_in_the_papers_order(self):
         self.assertEqual(self.sf.ordered(["high", "low", "x", "medium"], ("low", "medium", "high")),
                          ["low", "medium", "high", "x"])
+
+
+class Fig12AxisAndLegendTest(unittest.TestCase):
+    """Fig. 12: a spike of a_c (T_l -> 0 in eq. 3) must not set the a_c axis, the samples beyond
+    it are marked, and the legend covers no data."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.sf = load_module()
+
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="study_figures_fig12_")
+        make_study(self.dir, a_c_spike=1.2e7)
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+        self.sf.plt.close("all")
+
+    def test_axis_limits_ignore_a_spike_and_stay_within_the_bound(self):
+        bound = self.sf.AC_AXIS_BOUND
+        values = [-0.5 + 0.01 * k for k in range(100)] + [1.2e7, -1.7e3]
+        lo, hi = self.sf.ac_axis_limits(values, -0.15)
+        self.assertLess(hi, 1.0)  # the robust range of the 100 values (-0.5 .. 0.49), padded
+        self.assertGreater(lo, -1.0)
+        self.assertLessEqual(lo, -0.5)
+        self.assertGreaterEqual(hi, 0.49)
+        # most samples huge: the bound holds
+        lo, hi = self.sf.ac_axis_limits([1e7] * 50 + [-2e3] * 50 + [0.1], -0.15)
+        self.assertEqual((lo, hi), (-bound, bound))
+        # H and 0 are always on the axis; no samples is not an error
+        lo, hi = self.sf.ac_axis_limits([], -0.15)
+        self.assertLess(lo, -0.15)
+        self.assertGreater(hi, 0.0)
+        lo, hi = self.sf.ac_axis_limits([2.0, 3.0, float("nan")], -0.15)
+        self.assertLess(lo, -0.15)
+
+    def test_figure_clips_the_a_c_axis_and_marks_the_clipped_samples(self):
+        tracks, threshold_h, ego = self.sf.read_case(self.dir)
+        fig, ax_ac, _ = self.sf.draw_fig12(tracks, threshold_h, ego)
+        lo, hi = ax_ac.get_ylim()
+        bound = self.sf.AC_AXIS_BOUND
+        self.assertGreaterEqual(lo, -bound)
+        self.assertLessEqual(hi, bound)
+        self.assertLessEqual(lo, threshold_h)  # H stays visible
+        # the 4 samples of +-1.2e7 are drawn on the edges, not silently off the axis
+        edge = [tuple(p) for c in ax_ac.collections for p in c.get_offsets()]
+        self.assertEqual(sorted(round(y, 9) for _, y in edge),
+                         [round(lo, 9)] + [round(hi, 9)] * 3)
+        labels = [t.get_text() for t in ax_ac.get_legend().get_texts()]
+        self.assertTrue(any("4 of" in t and "beyond" in t for t in labels), labels)
+
+    def test_legend_covers_neither_panel(self):
+        tracks, threshold_h, ego = self.sf.read_case(self.dir)
+        fig, ax_ac, ax_v = self.sf.draw_fig12(tracks, threshold_h, ego)
+        fig.tight_layout()  # as save() does
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        fig_box = fig.bbox
+        legends = [ax.get_legend() for ax in (ax_ac, ax_v) if ax.get_legend() is not None]
+        self.assertEqual(len(legends), 1)  # one legend for both panels (the colours are shared)
+        box = legends[0].get_window_extent(renderer)
+        self.assertTrue(any("turning AV" == t.get_text() for t in legends[0].get_texts()))
+        for ax in (ax_ac, ax_v):
+            self.assertFalse(box.overlaps(ax.get_window_extent(renderer)),
+                             "legend %s overlaps the axes %s" % (box, ax.get_window_extent()))
+        # and it is not cut off by the figure's edge
+        self.assertGreaterEqual(box.x0, fig_box.x0)
+        self.assertLessEqual(box.x1, fig_box.x1)
+        self.assertGreaterEqual(box.y0, fig_box.y0)
+        self.assertLessEqual(box.y1, fig_box.y1)
+
+    def test_script_draws_fig12_of_a_study_with_a_spike(self):
+        r = run(self.dir, "--only", "fig12")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(self.dir, "figures",
+                                                    "fig12_case_cooperation.png")))
 
 
 if __name__ == "__main__":
