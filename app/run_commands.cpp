@@ -67,7 +67,8 @@ void ApplyOverrides(sim::Scenario& s, const RunFlags& f) {
   if (const auto errors = s.Validate(); !errors.empty()) {
     throw BadInput("after command-line overrides: " + errors.front());
   }
-  if (s.planner.name == "icmp") sim::IcmpConflictModels(s);  // a user's models load (exit 2)
+  // the planner can be built (its options and a user's conflict-point models): exit 2, not 1
+  sim::MakePlanner(s.planner.name, s, sim::MakeIntersection(s));
 }
 
 // Simulates `scenario`, writes its outputs (scene.json first, for rendering) into `out`, and
@@ -137,7 +138,7 @@ void AddRunCommands(CLI::App& app, Action& action) {
   validate->callback([&action, validate_path] {
     action = [validate_path] {
       const sim::Scenario s = LoadScenarioArgument(*validate_path);
-      sim::IcmpConflictModels(s);  // a user's conflict-point models load (exit 2)
+      sim::MakePlanner(s.planner.name, s, sim::MakeIntersection(s));  // its options and models
       std::printf(
           "%s: valid scenario \"%s\" (seed %d, %.0f s, planner %s, %g veh/h, %zu listed "
           "vehicles)\n",

@@ -9,7 +9,9 @@
 // and that one list serves validation (ValidateFields below), the scenario loader (which names
 // the file, line and field of a bad value) and the generated reference of the scenario format.
 // A visitor provides operator()(const FieldInfo&, T&) for T in {double, int, bool, std::string}
-// and Section(name, doc, sub), which visits sub's fields under the prefix "name.".
+// and Section(name, doc, sub), which visits sub's fields under the prefix "name.". A closed choice
+// is an enum visited with VisitChoice: files and messages spell it by name, the code compares
+// enumerators.
 #pragma once
 
 #include <cmath>
@@ -116,6 +118,25 @@ class FieldValidator {
   std::string prefix_;
   std::vector<std::string> errors_;
 };
+
+/// Visits the enum field `value` as a string field whose choices name the enumerators in order
+/// (f.choices[i] names the enumerator of value i). A visitor that reads stores only names among
+/// the choices (the scenario loader rejects any other, with "did you mean"), so the enum always
+/// holds a valid enumerator.
+template <class V, class E>
+void VisitChoice(V& v, const FieldInfo& f, E& value) {
+  const auto index = static_cast<std::size_t>(value);
+  std::string text(index < f.choices.size() ? *(f.choices.begin() + index) : "");
+  v(f, text);
+  std::size_t k = 0;
+  for (const auto name : f.choices) {
+    if (name == text) {
+      value = static_cast<E>(k);
+      return;
+    }
+    ++k;
+  }
+}
 
 /// The validation messages of a field-listing struct (empty when valid); `prefix` is prepended
 /// to field names, as "ego.vehicle.".

@@ -444,7 +444,7 @@ std::unique_ptr<VehicleModelChecker> MakeVehicleModelChecker(
     const DrivabilityOptions& options, const vehicles::VehicleParams& vehicle,
     const vehicles::ControllerParams& controller) {
   ThrowIfInvalid(options.Validate(), "options");
-  if (options.model == "bullet") {
+  if (options.model == DrivabilityModel::kBullet) {
     return std::make_unique<BulletRolloutChecker>(vehicle, controller, options);
   }
   return std::make_unique<KinematicBicycleChecker>(vehicle, options);

@@ -53,8 +53,12 @@
 
 namespace turnlab::planner {
 
+/// The vehicle model of the drivability check: the kinematic bicycle (eq. 17 per pair) or a
+/// rollout of the Bullet car under the tracking controller.
+enum class DrivabilityModel { kKinematic, kBullet };
+
 struct DrivabilityOptions {
-  std::string model = "kinematic";     // "kinematic" (eq. 17 per pair) or "bullet" (rollout)
+  DrivabilityModel model = DrivabilityModel::kKinematic;
   double pair_dt_s = 0.1;              // [s] spacing of the compared states t_k
   double position_tol_m = 0.10;        // [m] position error threshold (kinematic)
   double heading_tol_rad = 0.02;       // [rad] heading error threshold (kinematic)
@@ -74,8 +78,10 @@ struct DrivabilityOptions {
 
   template <class V>
   void VisitFields(V&& v) {
-    v(FieldInfo{"model", "", "vehicle model of the check", Range::Any(), {"kinematic", "bullet"}},
-      model);
+    VisitChoice(
+        v,
+        FieldInfo{"model", "", "vehicle model of the check", Range::Any(), {"kinematic", "bullet"}},
+        model);
     v(FieldInfo{"pair_dt_s", "s", "spacing of the compared plan states", Range{0.0, 0.5, true}},
       pair_dt_s);
     v(FieldInfo{"position_tol_m", "m", "position error threshold per pair", Range::Positive()},

@@ -34,7 +34,7 @@ struct EgoSpec {
 };
 
 struct PlannerSpec {
-  std::string name = "icmp";  // which planner runs the ego
+  std::string name = "icmp";  // which planner runs the ego (sim/planner_registry.h)
   planner::IcmpOptions icmp;
   planner::GapAcceptanceOptions gap;
   planner::PotentialFieldOptions pf;

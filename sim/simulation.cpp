@@ -4,14 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <filesystem>
 #include <map>
 #include <stdexcept>
 
 #include "common/error.h"
 #include "common/random.h"
-#include "planner/baselines/gap_acceptance.h"
-#include "planner/baselines/potential_field.h"
 #include "planner/drivability.h"
 #include "vehicles/bullet_world.h"
 #include "vehicles/tracking_controller.h"
@@ -31,43 +28,6 @@ std::string_view ToString(RunStatus s) {
       return "error";
   }
   return "error";
-}
-
-std::vector<std::string> PlannerNames() { return {"icmp", "pf", "gap"}; }
-
-planner::ConflictModels IcmpConflictModels(const Scenario& scenario) {
-  const planner::IcmpOptions& o = scenario.planner.icmp;
-  if (o.conflict_model != "gmm") return {};
-  if (o.models.empty()) return planner::DefaultConflictModels();
-  std::filesystem::path dir = o.models;
-  // relative to the scenario file, unless the scenario is built in ("<embedded>/...")
-  if (dir.is_relative() && !scenario.source.empty() && scenario.source.front() != '<') {
-    dir = std::filesystem::path(scenario.source).parent_path() / dir;
-  }
-  try {
-    return planner::LoadConflictModels(dir);
-  } catch (const InputError& e) {
-    throw InputError("planner.icmp.models: " + std::string(e.what()));
-  }
-}
-
-std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Scenario& scenario,
-                                              const world::Intersection& intersection) {
-  if (name == "gap") {
-    return std::make_unique<planner::GapAcceptancePlanner>(intersection, scenario.planner.gap);
-  }
-  if (name == "pf") {
-    return std::make_unique<planner::PotentialFieldPlanner>(intersection, scenario.ego.vehicle,
-                                                            scenario.planner.pf);
-  }
-  if (name == "icmp") {
-    return std::make_unique<planner::IcmpPlanner>(intersection, scenario.ego.vehicle,
-                                                  scenario.ego.controller, scenario.planner.icmp,
-                                                  IcmpConflictModels(scenario));
-  }
-  std::string known;
-  for (const auto& n : PlannerNames()) known += " " + n;
-  throw std::invalid_argument("unknown planner \"" + name + "\": expected one of" + known);
 }
 
 world::Intersection MakeIntersection(const Scenario& scenario) {
@@ -192,10 +152,10 @@ class Run {
   void MakeCheckers() {
     planner::DrivabilityOptions o = scenario_.planner.icmp.drivability;
     o.stop_at_first_failure = false;
-    o.model = "kinematic";
+    o.model = planner::DrivabilityModel::kKinematic;
     kinematic_checker_ =
         planner::MakeVehicleModelChecker(o, scenario_.ego.vehicle, scenario_.ego.controller);
-    o.model = "bullet";
+    o.model = planner::DrivabilityModel::kBullet;
     bullet_checker_ =
         planner::MakeVehicleModelChecker(o, scenario_.ego.vehicle, scenario_.ego.controller);
   }

@@ -8,25 +8,12 @@
 #include <string>
 
 #include "planner/planner.h"
+#include "sim/planner_registry.h"
 #include "sim/run_log.h"
 #include "sim/scenario.h"
 #include "world/intersection.h"
 
 namespace turnlab::sim {
-
-/// The conflict-point models of the scenario's ICMP: none for conflict_model "nominal", the
-/// shipped ones when planner.icmp.models is empty, else that folder's (relative to the scenario
-/// file). Throws InputError "planner.icmp.models: FILE:LINE: field: what" for a missing
-/// or malformed model.
-planner::ConflictModels IcmpConflictModels(const Scenario& scenario);
-
-/// Names of the planners `MakePlanner` knows.
-std::vector<std::string> PlannerNames();
-
-/// The planner `name` configured from the scenario's options. Throws std::invalid_argument
-/// naming the planner for an unknown name.
-std::unique_ptr<planner::Planner> MakePlanner(const std::string& name, const Scenario& scenario,
-                                              const world::Intersection& intersection);
 
 /// The intersection of a scenario, swept with its ego's footprint.
 world::Intersection MakeIntersection(const Scenario& scenario);

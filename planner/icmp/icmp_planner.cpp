@@ -119,7 +119,7 @@ struct IcmpPlanner::Impl {
       throw std::invalid_argument("icmp options: " + errors.front());
     }
     checker = MakeVehicleModelChecker(opt.drivability, vehicle, cp);
-    if (opt.conflict_model == "gmm") {
+    if (opt.conflict_model == ConflictModel::kGmm) {
       leading.emplace(MakeConditioner(models.leading, "leading", leading_inputs));
       following.emplace(MakeConditioner(models.following, "following", following_inputs));
     }
@@ -305,7 +305,7 @@ struct IcmpPlanner::Impl {
     const double lo = std::max(d_nom - opt.crossing_band_m, lane.zone_in_s - v.s + 0.5);
     const double hi = d_nom + opt.crossing_band_m;
     std::vector<double> ds;
-    if (opt.conflict_model == "nominal") {
+    if (opt.conflict_model == ConflictModel::kNominal) {
       ds.push_back(d_nom);
     } else {
       const ConflictFeatures f = ComputeConflictFeatures(snap.ego, v, preceding, x);

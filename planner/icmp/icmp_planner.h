@@ -29,6 +29,9 @@
 
 namespace turnlab::planner {
 
+/// Where conflict points come from (§3.4): the GMMs, or the nominal crossing of each lane.
+enum class ConflictModel { kGmm, kNominal };
+
 struct IcmpOptions {
   // cooperation criteria (§3.3, §4.2)
   double threshold_h_mps2 = -0.15;         // H [m/s^2]
@@ -37,7 +40,7 @@ struct IcmpOptions {
   double candidate_reaction_s = 1.0;       // a candidate must still stop comfortably after this [s]
   double candidate_stop_decel_mps2 = 3.0;  // "comfortably" [m/s^2]
   // conflict points (§3.4)
-  std::string conflict_model = "gmm";  // gmm: GMM conflict points; nominal: the nominal crossing
+  ConflictModel conflict_model = ConflictModel::kGmm;
   std::string models;       // folder of leading.yaml and following.yaml; empty: the shipped models
   int conflict_points = 8;  // K per candidate (mean, quantiles, last P_c)
   double crossing_band_m = 4.0;  // P_c within this of the nominal crossing along the lane
@@ -96,12 +99,13 @@ struct IcmpOptions {
     v(FieldInfo{"candidate_stop_decel_mps2", "m/s^2", "comfortable stop of a candidate",
                 Range::Positive()},
       candidate_stop_decel_mps2);
-    v(FieldInfo{"conflict_model",
-                "",
-                "conflict points from the GMMs or the nominal crossing",
-                Range::Any(),
-                {"gmm", "nominal"}},
-      conflict_model);
+    VisitChoice(v,
+                FieldInfo{"conflict_model",
+                          "",
+                          "conflict points from the GMMs or the nominal crossing",
+                          Range::Any(),
+                          {"gmm", "nominal"}},
+                conflict_model);
     v(FieldInfo{"models", "",
                 "folder with the conflict-point models leading.yaml and following.yaml (turnlab "
                 "gmm fit), relative to the scenario file; empty: the shipped models"},

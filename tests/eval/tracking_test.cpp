@@ -213,17 +213,17 @@ TEST(Tracking, LowerTyreFrictionRaisesTheErrorOfTheSamePlan) {
 TEST(Tracking, BulletCheckerFlagsATightTurnAtHighSpeedThatTheKinematicModelPasses) {
   const vehicles::VehicleParams vp;
   planner::DrivabilityOptions o;
-  o.model = "bullet";
+  o.model = planner::DrivabilityModel::kBullet;
   // 12 m/s on a 10 m arc: 14.4 m/s^2 of lateral acceleration, beyond the tyres (mu g ~ 9.8)
   const Trajectory tight = Arc(10.0, 12.0, 3.0);
   const planner::DrivabilityReport bullet = planner::CheckDrivability(tight, vp, o);
   EXPECT_FALSE(bullet.passed) << bullet.message;
   EXPECT_GT(bullet.worst_position_error_m, o.bullet_position_tol_m);
   // eq. 17 has no tyres: the same exact arc passes the kinematic bicycle
-  o.model = "kinematic";
+  o.model = planner::DrivabilityModel::kKinematic;
   EXPECT_TRUE(planner::CheckDrivability(tight, vp, o).passed);
   // and a gentle arc passes the Bullet checker (it does not flag everything)
-  o.model = "bullet";
+  o.model = planner::DrivabilityModel::kBullet;
   const planner::DrivabilityReport gentle = planner::CheckDrivability(Arc(30.0, 5.0, 3.0), vp, o);
   EXPECT_TRUE(gentle.passed) << gentle.message;
 }

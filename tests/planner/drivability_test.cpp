@@ -118,12 +118,10 @@ Trajectory SteerRamp(double rate, double steer_end, double v, double duration,
 TEST(Drivability, DefaultOptionsAreValidAndBadOnesNameTheField) {
   EXPECT_TRUE(DrivabilityOptions{}.Validate().empty());
   DrivabilityOptions o;
-  o.model = "dynamic";
   o.position_tol_m = 0.0;
   const auto errors = o.Validate();
-  ASSERT_EQ(errors.size(), 2u);
-  EXPECT_NE(errors[0].find("model = \"dynamic\""), std::string::npos) << errors[0];
-  EXPECT_NE(errors[1].find("position_tol_m = 0"), std::string::npos) << errors[1];
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("position_tol_m = 0"), std::string::npos) << errors[0];
 
   DrivabilityOptions slow;
   slow.pair_dt_s = 0.5;
@@ -140,7 +138,7 @@ TEST(Drivability, DefaultOptionsAreValidAndBadOnesNameTheField) {
 TEST(Drivability, MakeCheckerPicksTheModelByName) {
   DrivabilityOptions o;
   EXPECT_EQ(MakeVehicleModelChecker(o, VehicleParams{})->name(), "kinematic");
-  o.model = "bullet";
+  o.model = DrivabilityModel::kBullet;
   EXPECT_EQ(MakeVehicleModelChecker(o, VehicleParams{})->name(), "bullet");
 }
 
@@ -374,7 +372,7 @@ TEST(Drivability, PairsFollowPairDtAndEndAtThePlansLastTime) {
 
 TEST(Drivability, BulletPassesGentleArcOfRadius15At5Mps) {
   DrivabilityOptions o;
-  o.model = "bullet";
+  o.model = DrivabilityModel::kBullet;
   const DrivabilityReport r = CheckDrivability(LeftArc(15.0, 5.0, 6.0), VehicleParams{}, o);
   std::printf("Bullet, R 15 m at 5 m/s: %s\n", r.message.c_str());
   EXPECT_TRUE(r.passed) << r.message;
@@ -390,7 +388,7 @@ TEST(Drivability, BulletFlagsArcOfRadius10At9MpsWhereTheCarDriftsBeyondTheMargin
   const Trajectory plan = LeftArc(10.0, 9.0, 6.0);
   EXPECT_TRUE(CheckDrivability(plan, VehicleParams{}).passed);
   DrivabilityOptions o;
-  o.model = "bullet";
+  o.model = DrivabilityModel::kBullet;
   const DrivabilityReport r = CheckDrivability(plan, VehicleParams{}, o);
   std::printf("Bullet, R 10 m at 9 m/s: %s\n", r.message.c_str());
   EXPECT_FALSE(r.passed);
@@ -408,7 +406,7 @@ TEST(Drivability, BulletFlagsArcOfRadius10At11MpsBeyondTyreFriction) {
   const Trajectory plan = LeftArc(10.0, 11.0, 6.0);
   EXPECT_TRUE(CheckDrivability(plan, VehicleParams{}).passed);
   DrivabilityOptions o;
-  o.model = "bullet";
+  o.model = DrivabilityModel::kBullet;
   const DrivabilityReport r = CheckDrivability(plan, VehicleParams{}, o);
   std::printf("Bullet, R 10 m at 11 m/s: %s\n", r.message.c_str());
   EXPECT_FALSE(r.passed);

@@ -561,6 +561,21 @@ TEST(ScenarioLoaderErrors, PlannerNameNotAmongTheChoices) {
   ExpectError("planner:\n  name: magic\n", 2, "planner.name", "= magic: expected one of ");
 }
 
+TEST(ScenarioLoader, ClosedChoicesAreReadOnceIntoEnums) {
+  const Scenario s = LoadScenarioText(
+      "planner:\n  icmp:\n    conflict_model: nominal\n    drivability:\n      model: bullet\n",
+      "choices.yaml");
+  EXPECT_EQ(s.planner.icmp.conflict_model, planner::ConflictModel::kNominal);
+  EXPECT_EQ(s.planner.icmp.drivability.model, planner::DrivabilityModel::kBullet);
+  const std::string saved = SaveScenarioYaml(s);
+  EXPECT_NE(saved.find("conflict_model: \"nominal\""), std::string::npos) << saved;
+  EXPECT_NE(saved.find("model: \"bullet\""), std::string::npos) << saved;
+  ExpectError("planner:\n  icmp:\n    conflict_model: nomnal\n", 3, "planner.icmp.conflict_model",
+              "(did you mean nominal?)");
+  ExpectError("planner:\n  icmp:\n    drivability:\n      model: dynamic\n", 4,
+              "planner.icmp.drivability.model", "expected one of kinematic, bullet");
+}
+
 TEST(ScenarioLoaderErrors, ListedVehicleWithALaneOutOfRange) {
   ExpectError("traffic:\n  vehicles:\n    - {lane: 0}\n    - {lane: 9}\n", 4,
               "traffic.vehicles[1].lane", "= 9: expected an integer in [0, 5]");

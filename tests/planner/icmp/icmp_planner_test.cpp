@@ -18,7 +18,7 @@ struct HoldScene {
   world::Intersection x{world::IntersectionParams{}, vehicle.box(), vehicle.rear_overhang_m};
   IcmpOptions options = [] {
     IcmpOptions o;
-    o.conflict_model = "nominal";
+    o.conflict_model = ConflictModel::kNominal;
     return o;
   }();
 };
