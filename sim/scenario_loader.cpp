@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "common/format.h"
+#include "common/numbers.h"
 
 namespace turnlab::sim {
 
@@ -137,38 +138,6 @@ std::string_view KindOf(const YAML::Node& n) {
 }
 
 int LineOf(const YAML::Mark& m) { return m.is_null() || m.line < 0 ? 0 : m.line + 1; }
-
-enum class NumberParse { kOk, kNotANumber, kNonFinite };
-
-/// Parses a YAML plain scalar as a number: decimal or exponent notation with an optional sign;
-/// .nan / .inf (YAML core schema) and nan / inf are recognised and reported as non-finite.
-NumberParse ParseNumber(std::string_view text, double& out) {
-  std::string_view t = text;
-  std::string_view body = t;
-  if (!body.empty() && (body[0] == '+' || body[0] == '-')) body.remove_prefix(1);
-  std::string lower(body);
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (lower == ".nan" || lower == "nan" || lower == ".inf" || lower == "inf" ||
-      lower == "infinity") {
-    return NumberParse::kNonFinite;
-  }
-  if (!t.empty() && t[0] == '+') t.remove_prefix(1);
-  if (t.empty()) return NumberParse::kNotANumber;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
-  if (ec == std::errc::result_out_of_range) return NumberParse::kNonFinite;
-  if (ec != std::errc() || ptr != t.data() + t.size()) return NumberParse::kNotANumber;
-  return std::isfinite(out) ? NumberParse::kOk : NumberParse::kNonFinite;
-}
-
-/// Parses a YAML plain scalar as a decimal integer with an optional sign.
-bool ParseInteger(std::string_view text, long long& out) {
-  std::string_view t = text;
-  if (!t.empty() && t[0] == '+') t.remove_prefix(1);
-  if (t.empty()) return false;
-  const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
-  return ec == std::errc() && ptr == t.data() + t.size();
-}
 
 // ---------------------------------------------------------------------------------------------
 // loading
@@ -395,7 +364,7 @@ class YamlReader {
       ctx_.Fail(line, path, "", "expected " + expected + ", got " + std::string(KindOf(n)));
       return false;
     }
-    if (n.Tag() == "!") {  // a quoted scalar is a string, not a number or boolean
+    if (!IsPlainScalarTag(n.Tag())) {  // "5" and !!str 5 are strings, not numbers or booleans
       ctx_.Fail(line, path, "\"" + n.Scalar() + "\"",
                 "expected " + expected + ", got a quoted string");
       return false;

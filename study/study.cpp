@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "common/format.h"
+#include "common/numbers.h"
 #include "common/random.h"
 #include "eval/metrics.h"
 #include "eval/tracking.h"
@@ -81,14 +82,11 @@ bool ReadString(StudyContext& ctx, const YAML::Node& n, const std::string& field
 
 bool ReadInt(StudyContext& ctx, const YAML::Node& n, const std::string& field, long long lo,
              long long hi, int& out) {
-  if (n.IsScalar()) {
-    const std::string& s = n.Scalar();
-    char* end = nullptr;
-    const long long v = std::strtoll(s.c_str(), &end, 10);
-    if (!s.empty() && end != nullptr && *end == '\0' && v >= lo && v <= hi) {
-      out = static_cast<int>(v);
-      return true;
-    }
+  long long v = 0;
+  if (n.IsScalar() && IsPlainScalarTag(n.Tag()) && ParseInteger(n.Scalar(), v) && v >= lo &&
+      v <= hi) {
+    out = static_cast<int>(v);
+    return true;
   }
   ctx.Fail(LineOf(n), field,
            "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
@@ -96,14 +94,10 @@ bool ReadInt(StudyContext& ctx, const YAML::Node& n, const std::string& field, l
 }
 
 bool ReadNumber(StudyContext& ctx, const YAML::Node& n, const std::string& field, double& out) {
-  if (n.IsScalar()) {
-    const std::string& s = n.Scalar();
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (!s.empty() && end != nullptr && *end == '\0' && std::isfinite(v)) {
-      out = v;
-      return true;
-    }
+  double v = 0.0;
+  if (n.IsScalar() && IsPlainScalarTag(n.Tag()) && ParseNumber(n.Scalar(), v) == NumberParse::kOk) {
+    out = v;
+    return true;
   }
   ctx.Fail(LineOf(n), field, "expected a finite number");
   return false;

@@ -15,6 +15,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/format.h"
+#include "common/numbers.h"
 
 namespace turnlab::planner {
 namespace {
@@ -711,15 +712,17 @@ class YamlReader {
   }
 
   double Number(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) Fail(node, field, "expected a number");
-    double x;
-    try {
-      x = node.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(node, field, "expected a number, got '" + node.Scalar() + "'");
+    if (!node.IsScalar() || !IsPlainScalarTag(node.Tag())) Fail(node, field, "expected a number");
+    double x = 0.0;
+    switch (ParseNumber(node.Scalar(), x)) {
+      case NumberParse::kOk:
+        return x;
+      case NumberParse::kNonFinite:
+        Fail(node, field, "expected a finite number, got " + node.Scalar());
+      case NumberParse::kNotANumber:
+        break;
     }
-    if (!std::isfinite(x)) Fail(node, field, "expected a finite number, got " + node.Scalar());
-    return x;
+    Fail(node, field, "expected a number, got '" + node.Scalar() + "'");
   }
 
   Eigen::VectorXd Vector(const YAML::Node& node, const std::string& field, int size) const {

@@ -561,6 +561,12 @@ TEST(ScenarioLoaderErrors, PlannerNameNotAmongTheChoices) {
   ExpectError("planner:\n  name: magic\n", 2, "planner.name", "= magic: expected one of ");
 }
 
+TEST(ScenarioLoaderErrors, ASecondSignOrAStrTagIsNotANumber) {
+  ExpectError("seed: +-1\n", 1, "seed", "expected an integer");
+  ExpectError("duration_s: +-30\n", 1, "duration_s", "expected a number");
+  ExpectError("duration_s: !!str 30\n", 1, "duration_s", "got a quoted string");
+}
+
 TEST(ScenarioLoader, ClosedChoicesAreReadOnceIntoEnums) {
   const Scenario s = LoadScenarioText(
       "planner:\n  icmp:\n    conflict_model: nominal\n    drivability:\n      model: bullet\n",
