@@ -253,10 +253,7 @@ HumanDriver::GapVerdict HumanDriver::JudgeGaps(const planner::PlanningSnapshot& 
 }
 
 planner::PlanResult HumanDriver::Plan(const planner::PlanningSnapshot& snapshot) {
-  const double s_lo = last_s_ < 0.0 ? -1e300 : last_s_ - 5.0;
-  const double s_hi = last_s_ < 0.0 ? 1e300 : last_s_ + 20.0;
-  const double s = path_.Project(snapshot.ego.position, s_lo, s_hi).s;
-  last_s_ = s;
+  const double s = station_.Update(path_, snapshot.ego.position);
   const double v = std::max(snapshot.ego.speed, 0.0);
   const planner::PathSpeedLimits limits{traits_.turn_speed, traits_.lateral_accel, traits_.accel,
                                         traits_.decel};

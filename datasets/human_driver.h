@@ -25,6 +25,7 @@
 #include "common/path.h"
 #include "common/random.h"
 #include "planner/planner.h"
+#include "planner/station_tracker.h"
 #include "world/intersection.h"
 
 namespace turnlab::datasets {
@@ -223,10 +224,10 @@ class HumanDriver final : public planner::Planner {
   Path path_;
   std::vector<HumanCrossing> crossings_;
   double hold_s_ = 0.0;
-  double first_in_s_ = 0.0;  // [m] path station where the footprint first touches a lane
-  double stop_s_ = 0.0;      // [m] where it waits: the hold point, or short of the lane it
-                             // aborted before
-  double last_s_ = -1.0;
+  double first_in_s_ = 0.0;          // [m] path station where the footprint first touches a lane
+  double stop_s_ = 0.0;              // [m] where it waits: the hold point, or short of the lane it
+                                     // aborted before
+  planner::StationTracker station_;  // the ego station, cycle after cycle
   bool intends_go_ = false;
   bool committed_ = false;
   bool hurry_ = false;        // a threat it cannot stop for: it clears the lanes faster

@@ -31,10 +31,7 @@ double GapAcceptancePlanner::SmallestGap(const PlanningSnapshot& snapshot, doubl
 
 PlanResult GapAcceptancePlanner::Plan(const PlanningSnapshot& snapshot) {
   const Path& path = intersection_.nominal_path();
-  const double s_lo = last_s_ < 0.0 ? -1e300 : last_s_ - 5.0;
-  const double s_hi = last_s_ < 0.0 ? 1e300 : last_s_ + 20.0;
-  const double s = path.Project(snapshot.ego.position, s_lo, s_hi).s;
-  last_s_ = s;
+  const double s = station_.Update(path, snapshot.ego.position);
   const double v = std::max(snapshot.ego.speed, 0.0);
   const double hold = intersection_.hold_s(options_.hold_margin_m);
   const PathSpeedLimits limits{options_.approach_speed_mps, options_.max_lateral_accel_mps2,

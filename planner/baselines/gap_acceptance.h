@@ -7,6 +7,7 @@
 
 #include "common/fields.h"
 #include "planner/planner.h"
+#include "planner/station_tracker.h"
 
 namespace turnlab::planner {
 
@@ -59,7 +60,7 @@ class GapAcceptancePlanner final : public Planner {
  private:
   const world::Intersection& intersection_;
   GapAcceptanceOptions options_;
-  double last_s_ = -1.0;    // [m] ego station of the previous cycle
+  StationTracker station_;  // the ego station, cycle after cycle
   bool go_ = false;         // the last decision was GO
   bool committed_ = false;  // GO taken and the hold point passed: never stop in a lane
 };

@@ -136,10 +136,7 @@ PlanResult PotentialFieldPlanner::Plan(const PlanningSnapshot& snap) {
   const SpeedLimits& lim = o.limits;
   const Path& path = intersection_.nominal_path();
   const auto& lanes = intersection_.oncoming_lanes();
-  const double s_lo = last_s_ < 0.0 ? -1e300 : last_s_ - 5.0;
-  const double s_hi = last_s_ < 0.0 ? 1e300 : last_s_ + 20.0;
-  const double s0 = path.Project(snap.ego.position, s_lo, s_hi).s;
-  last_s_ = s0;
+  const double s0 = station_.Update(path, snap.ego.position);
   const double v0 = std::max(snap.ego.speed, 0.0);
   // a_0 from the previous plan while the tracking error is small (as ICMP)
   double a0 = snap.ego.accel;

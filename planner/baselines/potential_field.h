@@ -33,6 +33,7 @@
 #include "common/trajectory.h"
 #include "planner/planner.h"
 #include "planner/speed_limits.h"
+#include "planner/station_tracker.h"
 #include "vehicles/vehicle_params.h"
 #include "world/intersection.h"
 
@@ -160,7 +161,7 @@ class PotentialFieldPlanner final : public Planner {
   PotentialFieldOptions options_;
   std::vector<double> envelope_s_;  // [m] stations of the speed envelope (nominal path)
   std::vector<double> envelope_v_;  // [m/s] curvature speed, braked back at comfort_decel
-  double last_s_ = -1.0;            // [m] ego station of the previous cycle
+  StationTracker station_;          // the ego station, cycle after cycle
   bool committed_ = false;          // past the hold point: never stop in a lane
   bool last_go_ = false;            // the last decision was GO
   Trajectory last_plan_;

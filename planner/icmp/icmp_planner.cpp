@@ -13,6 +13,7 @@
 #include "planner/cooperation.h"
 #include "planner/icmp/conflict_features.h"
 #include "planner/prediction.h"
+#include "planner/station_tracker.h"
 #include "planner/ttc.h"
 #include "world/driver_model.h"
 
@@ -110,7 +111,7 @@ struct IcmpPlanner::Impl {
   Vec2 last_pc;
   bool has_last_pc = false;
   double last_clear_j = 0.0;  // [s] when the last GO plan clears the cooperating vehicle's lane
-  double last_s = -1.0;
+  StationTracker station;     // the ego station on the nominal path, cycle after cycle
 
   Impl(const world::Intersection& intersection, const vehicles::VehicleParams& vp,
        const vehicles::ControllerParams& cp, const IcmpOptions& o, ConflictModels m)
@@ -728,7 +729,9 @@ struct IcmpPlanner::Impl {
   Trajectory StopPlan(const PlanningSnapshot& snap, double a0, bool& feasible) const {
     // along the previous path when the ego has left the nominal one, else the nominal path
     const Path& nominal = x.nominal_path();
-    const PathProjection pn = nominal.Project(snap.ego.position, last_s - 5.0, last_s + 20.0);
+    const PathProjection pn =
+        nominal.Project(snap.ego.position, station.last() - StationTracker::kBehind_m,
+                        station.last() + StationTracker::kAhead_m);
     const bool off_nominal = std::abs(pn.lateral) > 0.5 && !last_plan.empty();
     const Path& path = off_nominal ? last_plan.path : nominal;
     const double s_ego = off_nominal ? path.Project(snap.ego.position).s : pn.s;
@@ -797,10 +800,7 @@ struct IcmpPlanner::Impl {
     PlanResult result;
     path_cache.clear();
     const Path& nominal = x.nominal_path();
-    const double s_lo = last_s < 0.0 ? -1e300 : last_s - 5.0;
-    const double s_hi = last_s < 0.0 ? 1e300 : last_s + 20.0;
-    const double ego_s = nominal.Project(snap.ego.position, s_lo, s_hi).s;
-    last_s = ego_s;
+    const double ego_s = station.Update(nominal, snap.ego.position);
     // a_0 from the previous plan while the tracking error is small (docs/design.md, ICMP step 6)
     double a0 = snap.ego.accel;
     if (!last_plan.empty()) {
