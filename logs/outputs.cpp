@@ -131,6 +131,11 @@ std::string PlansJsonl(const RunLog& log) {
     j["predicted_reactions"] = reactions;
     j["rolling_mismatch"] = r.rolling_mismatch;
     j["solve_time_ms"] = r.solve_time_ms;
+    if (!r.step_times.empty()) {  // the ICMP's steps (docs/outputs.md)
+      Json steps = Json::object();
+      for (const auto& s : r.step_times) steps[std::string(s.step)] = s.ms;
+      j["step_ms"] = steps;
+    }
     j["message"] = r.message;
     Json candidates = Json::array();
     for (const auto& c : r.candidates) {

@@ -9,6 +9,7 @@
 
 #include "common/trajectory.h"
 #include "common/vehicle_state.h"
+#include "planner/rejection.h"
 #include "vehicles/vehicle_params.h"
 #include "world/intersection.h"
 
@@ -43,7 +44,14 @@ struct CandidateRecord {
   double t_e = 0.0;  // [s] chosen arrival at the conflict point
   double a_c = 0.0;  // [m/s^2] cooperative acceleration of the chosen plan, eq. 3
   std::vector<Vec2> conflict_points;
-  std::string reason;  // why it failed, or empty
+  Rejection rejection;  // why it failed: step, reason, vehicle, numbers (none when feasible)
+  std::string reason;   // rejection.Message(), or empty
+};
+
+/// Wall time of one step of a planning cycle (the ICMP's steps; simpler planners leave them out).
+struct StepTime {
+  std::string_view step;  // "observe", "paths", ... (a name with static storage)
+  double ms = 0.0;        // [ms]
 };
 
 struct PlanResult {
@@ -52,8 +60,9 @@ struct PlanResult {
   int cooperating_vehicle = 0;         // id of the vehicle predicted to yield (0: none)
   std::vector<int> predicted_preempt;  // ids predicted to go first
   std::vector<CandidateRecord> candidates;
-  bool rolling_mismatch = false;  // the cooperating vehicle did not react as predicted
-  double solve_time_ms = 0.0;     // [ms] wall time of this cycle (filled by the caller)
+  bool rolling_mismatch = false;     // the cooperating vehicle did not react as predicted
+  double solve_time_ms = 0.0;        // [ms] wall time of this cycle (filled by the caller)
+  std::vector<StepTime> step_times;  // [ms] per step of the cycle, in the order they ran
   std::string message;
 };
 

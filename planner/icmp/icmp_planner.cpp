@@ -1,10 +1,13 @@
 #include "planner/icmp/icmp_planner.h"
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,6 +24,7 @@ namespace turnlab::planner {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPlanDt = 0.1;        // [s] sampling of planned trajectories
 constexpr double kExitExtension = 40;  // [m] straight beyond D so the plan holds after it
 constexpr double kSweepStep = 0.25;    // [m] station step of the footprint sweep
@@ -236,7 +240,7 @@ struct IcmpPlanner::Impl {
     Path path;
     double conflict_s = 0.0;  // [m] L_p
     bool ok = false;
-    std::string reason;
+    Rejection rejection;  // why no path was found
   };
   // paths and their lane crossings of this cycle, by conflict point [cm]
   std::map<std::pair<long, long>, std::pair<BuiltPath, std::vector<LaneCrossing>>> path_cache;
@@ -276,7 +280,13 @@ struct IcmpPlanner::Impl {
     popt.max_curvature = std::min(popt.max_curvature, vehicle.max_curvature());
     const BezierPathResult r = PlanBezierPath(req, popt);
     if (r.status != PathStatus::kOk) {
-      b.reason = std::string("path: ") + ToString(r.status) + " " + r.message;
+      b.rejection = {PlanStep::kPath,
+                     RejectReason::kPathFailed,
+                     0,
+                     -1,
+                     kNaN,
+                     kNaN,
+                     std::string(ToString(r.status)) + " " + r.message};
       return b;
     }
     b.path = lead;
@@ -328,8 +338,45 @@ struct IcmpPlanner::Impl {
     return ds;
   }
 
-  // --- one planning attempt ---------------------------------------------------------------
+  // --- one cooperation candidate (steps 3-9) ----------------------------------------------
 
+  // How the cycle frames candidate j (index into snap.vehicles; -1: no candidate): the vehicles
+  // that go first (obstacles) and those that come after the ego (later).
+  struct CandidateFrame {
+    int j = -1;
+    std::vector<int> obstacles, later;
+    const OncomingObservation* preceding = nullptr;  // j's leader in its lane (the GMM's input)
+    bool clearing = false;  // inside a zone: no order or TTC checks, a drivable motion to D
+  };
+
+  // One conflict point: its path, the lane crossings of that path and the speed problem to it.
+  struct PointOption {
+    const BuiltPath* path = nullptr;  // into this cycle's path cache (map nodes stay put)
+    const std::vector<LaneCrossing>* lanes = nullptr;
+    SpeedProblem problem;
+    double t_p = kInf, t_f = 0.0, d = 0.0;
+    bool ok = false;
+    Rejection rejection;
+  };
+
+  struct SolvedProfile {
+    std::size_t k;  // into CandidateWork::options
+    SpeedResult r;
+  };
+
+  // What the steps of one candidate share.
+  struct CandidateWork {
+    const CandidateFrame& frame;
+    TrafficPrediction pred;  // j slows at H, the others follow IDM (step 7)
+    std::vector<Vec2> pcs;
+    double t_f_min = 0.0;  // [s] lower bound of T_f over the candidate's conflict points
+    std::vector<PointOption> options;
+    SpeedNormalisation norm;
+    std::vector<SolvedProfile> solved;  // feasible speed profiles, cheapest first
+    Rejection first;                    // the first rejection met, if no profile passes
+  };
+
+  // The outcome of one candidate.
   struct Attempt {
     bool feasible = false;
     Trajectory trajectory;
@@ -338,256 +385,374 @@ struct IcmpPlanner::Impl {
     double t_e = 0.0, t_p = kInf, t_f = 0.0, a_c = 0.0;
     double t_clear_j = 0.0;  // [s, absolute] the plan has the ego clear of j's lane
     std::vector<Vec2> points;
-    std::string reason;
+    Rejection rejection;
   };
 
-  // Tries to pass before vehicle `j` (index into snap.vehicles, -1: no candidate) with the
-  // vehicles in `obstacles` going first and `later` after the ego.
-  // With `clearing`, the ego is already inside a conflict zone and must get out: no order or
-  // TTC constraints, only a drivable motion to D (docs/design.md, ICMP step 11).
-  Attempt Try(const PlanningSnapshot& snap, double ego_nominal_s, double a0, int j,
-              const std::vector<int>& obstacles, const std::vector<int>& later,
-              const std::vector<bool>& cleared, const OncomingObservation* preceding_of_j,
-              bool clearing = false) {
+  // The steps of a cycle, timed into PlanResult::step_times (the per-candidate steps add up
+  // over the candidates tried).
+  enum class Step {
+    kObserve,
+    kVehicles,
+    kRollingSafety,
+    kSelectCandidates,
+    kConflictPoints,
+    kTimeBounds,
+    kPaths,
+    kSpeedProfiles,
+    kChecks,
+    kKeepPrevious,
+    kDecide,
+    kCount
+  };
+  static constexpr std::array<std::string_view, static_cast<std::size_t>(Step::kCount)> kStepNames =
+      {"observe",         "vehicles",      "rolling_safety", "select_candidates",
+       "conflict_points", "time_bounds",   "paths",          "speed_profiles",
+       "checks",          "keep_previous", "decide"};
+
+  // What the steps of one cycle share.
+  struct Cycle {
+    const PlanningSnapshot& snap;
+    double ego_s = 0.0;                  // [m] ego station on the nominal path
+    double a0 = 0.0;                     // [m/s^2] a_0 of the speed profiles (step 6)
+    std::vector<bool> entered, cleared;  // per oncoming lane, by the ego's footprint now
+    bool in_zone = false;                // committed: deeper than kCommitDepthM into a lane
+    std::vector<int> relevant;           // vehicles that still matter, by arrival
+    std::vector<double> arrival;         // [s] at the conflict zone, per vehicle
+    std::vector<bool> committed;         // can no longer stop comfortably: an obstacle
+    bool mismatch = false;               // rolling safety (step 11)
+    std::vector<int> candidates;         // the leading max_candidates uncommitted vehicles
+    std::vector<int> tried;              // candidates before the chosen one (predicted preempt)
+    Attempt chosen;
+    int chosen_index = -1;  // into snap.vehicles; -1: no cooperating vehicle
+    PlanResult result;
+    std::array<double, static_cast<std::size_t>(Step::kCount)> step_ms{};
+  };
+
+  // Adds the wall time of its scope to the cycle's step.
+  class Timed {
+   public:
+    Timed(Cycle& c, Step s) : ms_(c.step_ms[static_cast<std::size_t>(s)]) {}
+    ~Timed() { ms_ += std::chrono::duration<double, std::milli>(Clock::now() - start_).count(); }
+    Timed(const Timed&) = delete;
+    Timed& operator=(const Timed&) = delete;
+
+   private:
+    using Clock = std::chrono::steady_clock;
+    double& ms_;
+    Clock::time_point start_ = Clock::now();
+  };
+
+  // Steps 3-9 for one candidate: conflict points, the time bounds, a path and a speed problem
+  // per point, the speed profiles, then the profiles in cost order through the order, exit,
+  // drivability and TTC checks; the first that passes is the candidate's plan.
+  Attempt TryCandidate(Cycle& c, const CandidateFrame& f) {
+    const int j_id = f.j >= 0 ? c.snap.vehicles[f.j].id : 0;
+    CandidateWork w{f, PredictTraffic(c.snap, opt.prediction_idm, j_id, opt.threshold_h_mps2, kInf,
+                                      opt.t_max_s + 5.0)};
     Attempt out;
+    {
+      const Timed t(c, Step::kConflictPoints);
+      ConflictPoints(c, w);
+    }
+    out.points = w.pcs;
+    {
+      const Timed t(c, Step::kTimeBounds);
+      if (TimeBounds(c, w, out)) return out;
+    }
+    {
+      const Timed t(c, Step::kPaths);
+      PointOptions(c, w);
+    }
+    const bool any_ok =
+        std::any_of(w.options.begin(), w.options.end(), [](const PointOption& o) { return o.ok; });
+    if (!any_ok) {
+      out.rejection = w.options.empty()
+                          ? Rejection{PlanStep::kConflictPoints, RejectReason::kNoConflictPoint}
+                          : w.options.front().rejection;
+      return out;
+    }
+    {
+      const Timed t(c, Step::kSpeedProfiles);
+      SpeedProfiles(w);
+    }
+    {
+      const Timed t(c, Step::kChecks);
+      for (SolvedProfile& s : w.solved) {
+        if (CheckProfile(c, w, s, out)) return out;
+      }
+    }
+    out.rejection = w.first.rejected()
+                        ? w.first
+                        : Rejection{PlanStep::kSpeed, RejectReason::kNoFeasibleProfile};
+    if (!w.options.empty() && w.options.front().ok) {
+      out.t_p = w.options.front().t_p;
+      out.t_f = w.options.front().t_f;
+    }
+    return out;
+  }
+
+  // Step 3: the conflict points of j (the GMM's, or the nominal crossing), or with no candidate
+  // the nominal crossing of the middle lane (a point of the nominal path ahead once the ego is
+  // past it); only points at least min_lead_m ahead of the ego.
+  void ConflictPoints(const Cycle& c, CandidateWork& w) const {
     const auto& lanes = x.oncoming_lanes();
-    const int j_id = j >= 0 ? snap.vehicles[j].id : 0;
-    const TrafficPrediction pred = PredictTraffic(snap, opt.prediction_idm, j_id,
-                                                  opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
-    // conflict points
-    std::vector<Vec2> pcs;
-    std::vector<double> ds;
+    const int j = w.frame.j;
     if (j >= 0) {
-      const OncomingObservation& v = snap.vehicles[j];
-      ds = ConflictDistances(snap, j, preceding_of_j);
-      for (const double d : ds) pcs.push_back(lanes[v.lane].PositionAt(v.s + d));
+      const OncomingObservation& v = c.snap.vehicles[j];
+      for (const double d : ConflictDistances(c.snap, j, w.frame.preceding)) {
+        w.pcs.push_back(lanes[v.lane].PositionAt(v.s + d));
+      }
     } else {
-      // no candidate: shape the path through the nominal crossing of the middle lane, or a
-      // point of the nominal path ahead once the ego is past it
-      const Path& nominal = x.nominal_path();
       const double s_mid = lanes[lanes.size() / 2].ego_cross_s;
-      pcs.push_back(nominal.PositionAt(std::max(s_mid, ego_nominal_s + 2.0 * opt.min_lead_m)));
+      w.pcs.push_back(x.nominal_path().PositionAt(std::max(s_mid, c.ego_s + 2.0 * opt.min_lead_m)));
     }
-    // a conflict point must lie ahead of the ego
-    const Vec2 h = Heading(snap.ego.yaw);
-    pcs.erase(std::remove_if(
-                  pcs.begin(), pcs.end(),
-                  [&](const Vec2& p) { return Dot(p - snap.ego.position, h) < opt.min_lead_m; }),
-              pcs.end());
-    out.points = pcs;
+    const Vec2 h = Heading(c.snap.ego.yaw);
+    std::erase_if(w.pcs,
+                  [&](const Vec2& p) { return Dot(p - c.snap.ego.position, h) < opt.min_lead_m; });
+  }
 
-    // a cheap necessary condition before any path: the obstacles in lanes crossed up to j's
-    // must have cleared (nominal zones, less a slack for the path's own) before T_p of the
-    // latest conflict point
-    double t_f_min = 0.0;  // lower bound of T_f over this candidate's conflict points
-    if (j >= 0 && !pcs.empty()) {
-      const OncomingObservation& v = snap.vehicles[j];
-      double t_p_max = 0.0;
-      for (const Vec2& pc : pcs) {
-        const double d = std::max(lanes[v.lane].StationOf(pc) - v.s, 1e-3);
-        t_p_max = std::max(
-            t_p_max, CooperationTimeRange(d, std::max(v.state.speed, 0.0),
-                                          opt.threshold_h_mps2 + opt.planning_margin_mps2, kInf));
-      }
-      for (const int oi : obstacles) {
-        const OncomingObservation& ob = snap.vehicles[oi];
-        if (ob.lane > v.lane || cleared[ob.lane]) continue;
-        const world::OncomingLane& l = lanes[ob.lane];
-        t_f_min = std::max(t_f_min, pred.TimeAtStation(oi, l.zone_out_s + ob.box.length) - snap.t +
-                                        opt.t_pet_min_s - 0.5);
-      }
-      if (t_f_min >= std::min(t_p_max, opt.t_max_s)) {
-        out.t_p = t_p_max;
-        out.t_f = t_f_min;
-        out.reason = "T_f " + FormatG(t_f_min, 3) + " s >= T_p " + FormatG(t_p_max, 3) + " s";
-        return out;
-      }
+  // T_p of j at conflict point `pc` with the planning margin (eqs. 4-5).
+  double TpAt(const PlanningSnapshot& snap, int j, const Vec2& pc) const {
+    const OncomingObservation& v = snap.vehicles[j];
+    const double d = std::max(x.oncoming_lanes()[v.lane].StationOf(pc) - v.s, 1e-3);
+    return CooperationTimeRange(d, std::max(v.state.speed, 0.0),
+                                opt.threshold_h_mps2 + opt.planning_margin_mps2, kInf);
+  }
+
+  // Steps 2 and 4, before any path: the obstacles in the lanes up to j's must clear them (the
+  // nominal zones, less a slack for the path's own) before T_p of the latest conflict point.
+  // Returns true when that fails (the candidate is rejected, `out` says why).
+  bool TimeBounds(const Cycle& c, CandidateWork& w, Attempt& out) const {
+    const int j = w.frame.j;
+    if (j < 0 || w.pcs.empty()) return false;
+    const auto& lanes = x.oncoming_lanes();
+    const OncomingObservation& v = c.snap.vehicles[j];
+    double t_p_max = 0.0;
+    for (const Vec2& pc : w.pcs) t_p_max = std::max(t_p_max, TpAt(c.snap, j, pc));
+    for (const int oi : w.frame.obstacles) {
+      const OncomingObservation& ob = c.snap.vehicles[oi];
+      if (ob.lane > v.lane || c.cleared[ob.lane]) continue;
+      const world::OncomingLane& l = lanes[ob.lane];
+      w.t_f_min = std::max(w.t_f_min, w.pred.TimeAtStation(oi, l.zone_out_s + ob.box.length) -
+                                          c.snap.t + opt.t_pet_min_s - 0.5);
     }
+    if (w.t_f_min < std::min(t_p_max, opt.t_max_s)) return false;
+    out.t_p = t_p_max;
+    out.t_f = w.t_f_min;
+    out.rejection = TfNotBelowTp(v, w.t_f_min, t_p_max);
+    return true;
+  }
 
-    // path, stations and speed problem per conflict point
-    struct Option {
-      // into this cycle's path cache (std::map nodes stay put while it grows)
-      const BuiltPath* path = nullptr;
-      const std::vector<LaneCrossing>* lanes = nullptr;
-      SpeedProblem problem;
-      double t_p = kInf, t_f = 0.0, d = 0.0;
-      bool ok = false;
-      std::string reason;
-    };
-    std::vector<Option> options(pcs.size());
-    const double v0 = std::max(snap.ego.speed, 0.0);
-    const SpeedLimits& lim = opt.speed.limits;
-    for (std::size_t k = 0; k < pcs.size(); ++k) {
-      Option& o = options[k];
-      // the same necessary condition per conflict point, before its path is built
-      if (j >= 0) {
-        const OncomingObservation& v = snap.vehicles[j];
-        const double d = std::max(lanes[v.lane].StationOf(pcs[k]) - v.s, 1e-3);
-        o.t_p = CooperationTimeRange(d, std::max(v.state.speed, 0.0),
-                                     opt.threshold_h_mps2 + opt.planning_margin_mps2, kInf);
-        if (t_f_min >= std::min(o.t_p, opt.t_max_s)) {
-          o.reason = "T_f " + FormatG(t_f_min, 3) + " s >= T_p " + FormatG(o.t_p, 3) + " s";
+  static Rejection TfNotBelowTp(const OncomingObservation& v, double t_f, double t_p) {
+    return {PlanStep::kTimeBounds, RejectReason::kTfNotBelowTp, v.id, v.lane, t_f, t_p};
+  }
+
+  // Step 5 and the speed problem of each conflict point: its path (shared by the candidates of a
+  // cycle), lane crossings, T_f from the obstacles, T_p of j, and the window [T_lo, T_hi].
+  void PointOptions(const Cycle& c, CandidateWork& w) {
+    w.options.resize(w.pcs.size());
+    for (std::size_t k = 0; k < w.pcs.size(); ++k) {
+      PointOption& o = w.options[k];
+      const int j = w.frame.j;
+      if (j >= 0) {  // the time bound per point, before its path is built
+        o.t_p = TpAt(c.snap, j, w.pcs[k]);
+        if (w.t_f_min >= std::min(o.t_p, opt.t_max_s)) {
+          o.rejection = TfNotBelowTp(c.snap.vehicles[j], w.t_f_min, o.t_p);
           continue;
         }
       }
-      // paths depend only on the ego and P_c: candidates of one cycle share them
-      const std::pair<long, long> key{std::lround(pcs[k].x * 100.0), std::lround(pcs[k].y * 100.0)};
-      auto cached = path_cache.find(key);
-      if (cached == path_cache.end()) {
-        BuiltPath built = BuildPath(snap.ego, ego_nominal_s, pcs[k]);
-        std::vector<LaneCrossing> crossings;
-        if (built.ok) crossings = Sweep(built.path, 0.0);
-        cached =
-            path_cache.emplace(key, std::make_pair(std::move(built), std::move(crossings))).first;
-      }
-      o.path = &cached->second.first;
+      const auto& cached = CachedPath(c, w.pcs[k]);
+      o.path = &cached.first;
       if (!o.path->ok) {
-        o.reason = o.path->reason;
+        o.rejection = o.path->rejection;
         continue;
       }
-      o.lanes = &cached->second.second;
-      const double lp = o.path->conflict_s;
-      // T_f: obstacles' rear clears their zone + t_PET before the ego enters their lane
-      double t_f = 0.0;
-      for (const int oi : obstacles) {
-        const OncomingObservation& ob = snap.vehicles[oi];
-        const LaneCrossing& c = (*o.lanes)[ob.lane];
-        if (!c.crosses || cleared[ob.lane]) continue;
-        const double t_clear = pred.TimeAtStation(oi, c.lane_out + ob.box.length) - snap.t;
-        double bound = t_clear + opt.t_pet_min_s;
-        if (c.ego_in > lp) bound -= (c.ego_in - lp) / std::max(lim.v_max, 1.0);
-        t_f = std::max(t_f, bound);
-      }
-      o.t_f = t_f;
-      // cooperation time range of j, with the planning margin (eqs. 4-5)
+      o.lanes = &cached.second;
+      o.t_f = ObstacleBound(c, w, *o.lanes, o.path->conflict_s);
       if (j >= 0) {
-        const OncomingObservation& v = snap.vehicles[j];
-        o.d = lanes[v.lane].StationOf(pcs[k]) - v.s;
+        const OncomingObservation& v = c.snap.vehicles[j];
+        o.d = x.oncoming_lanes()[v.lane].StationOf(w.pcs[k]) - v.s;
         o.t_p = CooperationTimeRange(std::max(o.d, 1e-3), std::max(v.state.speed, 0.0),
                                      opt.threshold_h_mps2 + opt.planning_margin_mps2, kInf);
       }
-      const double t_kin = MinTime(v0, lp, lim);
-      const double t_lo = std::max({t_f, t_kin, 0.2});
-      const double t_hi = std::min(o.t_p, opt.t_max_s);
-      if (!(t_lo < t_hi)) {
-        o.reason = "T_lo " + FormatG(t_lo, 3) + " s >= T_hi " + FormatG(t_hi, 3) + " s";
-        continue;
-      }
-      // the end speed must suit the curvature at and just after P_c (the exit starts at it)
-      const CurvatureTable exit_start = Curvature(o.path->path, lp, lp + 3.0);
-      const double kappa_c = std::max(std::abs(o.path->path.CurvatureAt(lp)), exit_start.Max());
-      SpeedProblem& p = o.problem;
-      p.v0 = v0;
-      p.a0 = Bound(a0, lim.a_min, lim.a_max);
-      p.length = lp;
-      p.t_lo = t_lo;
-      p.t_hi = t_hi;
-      p.v_end_min = opt.v_c_min_mps;
-      p.v_end_max = std::min(lim.v_max, kappa_c > 1e-9 ? std::sqrt(lim.a_lat_max / kappa_c) : kInf);
-      p.curvature = Curvature(o.path->path, 0.0, lp);
-      o.ok = true;
+      o.ok = SpeedProblemTo(c, o);
     }
+  }
+
+  // The path to `pc` and its lane crossings, built once per cycle (paths depend only on the ego
+  // and P_c, so the candidates of one cycle share them).
+  const std::pair<BuiltPath, std::vector<LaneCrossing>>& CachedPath(const Cycle& c,
+                                                                    const Vec2& pc) {
+    const std::pair<long, long> key{std::lround(pc.x * 100.0), std::lround(pc.y * 100.0)};
+    auto cached = path_cache.find(key);
+    if (cached == path_cache.end()) {
+      BuiltPath built = BuildPath(c.snap.ego, c.ego_s, pc);
+      std::vector<LaneCrossing> crossings;
+      if (built.ok) crossings = Sweep(built.path, 0.0);
+      cached =
+          path_cache.emplace(key, std::make_pair(std::move(built), std::move(crossings))).first;
+    }
+    return cached->second;
+  }
+
+  // T_f: every obstacle's rear has cleared its lane + t_PET before the ego enters it (step 2).
+  double ObstacleBound(const Cycle& c, const CandidateWork& w,
+                       const std::vector<LaneCrossing>& crossings, double lp) const {
+    double t_f = 0.0;
+    for (const int oi : w.frame.obstacles) {
+      const OncomingObservation& ob = c.snap.vehicles[oi];
+      const LaneCrossing& lc = crossings[ob.lane];
+      if (!lc.crosses || c.cleared[ob.lane]) continue;
+      const double t_clear = w.pred.TimeAtStation(oi, lc.lane_out + ob.box.length) - c.snap.t;
+      double bound = t_clear + opt.t_pet_min_s;
+      if (lc.ego_in > lp) bound -= (lc.ego_in - lp) / std::max(opt.speed.limits.v_max, 1.0);
+      t_f = std::max(t_f, bound);
+    }
+    return t_f;
+  }
+
+  // The speed problem to P_c (eqs. 14-16): T_e in [max(T_f, T_kin), min(T_p, T_max)], the end
+  // speed within the curvature limit at and just after P_c. False (with the reason) when the
+  // window is empty.
+  bool SpeedProblemTo(const Cycle& c, PointOption& o) const {
+    const SpeedLimits& lim = opt.speed.limits;
+    const double v0 = std::max(c.snap.ego.speed, 0.0);
+    const double lp = o.path->conflict_s;
+    const double t_lo = std::max({o.t_f, MinTime(v0, lp, lim), 0.2});
+    const double t_hi = std::min(o.t_p, opt.t_max_s);
+    if (!(t_lo < t_hi)) {
+      o.rejection = {PlanStep::kTimeBounds, RejectReason::kWindowEmpty, 0, -1, t_lo, t_hi};
+      return false;
+    }
+    const CurvatureTable exit_start = Curvature(o.path->path, lp, lp + 3.0);
+    const double kappa_c = std::max(std::abs(o.path->path.CurvatureAt(lp)), exit_start.Max());
+    SpeedProblem& p = o.problem;
+    p.v0 = v0;
+    p.a0 = Bound(c.a0, lim.a_min, lim.a_max);
+    p.length = lp;
+    p.t_lo = t_lo;
+    p.t_hi = t_hi;
+    p.v_end_min = opt.v_c_min_mps;
+    p.v_end_max = std::min(lim.v_max, kappa_c > 1e-9 ? std::sqrt(lim.a_lat_max / kappa_c) : kInf);
+    p.curvature = Curvature(o.path->path, 0.0, lp);
+    return true;
+  }
+
+  // Step 6: the quintic of each conflict point under the candidate's pooled normalisation, the
+  // feasible ones sorted by cost.
+  void SpeedProfiles(CandidateWork& w) const {
     std::vector<SpeedProblem> problems;
-    for (const Option& o : options) {
+    for (const PointOption& o : w.options) {
       if (o.ok) problems.push_back(o.problem);
     }
-    if (problems.empty()) {
-      out.reason = options.empty() ? "no conflict point" : options.front().reason;
-      return out;
-    }
-    const SpeedNormalisation norm = PoolNormalisation(problems, opt.speed);
-
-    // speed per point, then the expensive checks in order of cost
-    struct Solved {
-      std::size_t k;
-      SpeedResult r;
-    };
-    std::vector<Solved> solved;
-    std::string first_reason;
-    for (std::size_t k = 0; k < options.size(); ++k) {
-      if (!options[k].ok) {
-        if (first_reason.empty()) first_reason = options[k].reason;
+    w.norm = PoolNormalisation(problems, opt.speed);
+    for (std::size_t k = 0; k < w.options.size(); ++k) {
+      const PointOption& o = w.options[k];
+      if (!o.ok) {
+        if (!w.first.rejected()) w.first = o.rejection;
         continue;
       }
-      SpeedResult r = SolveSpeed(options[k].problem, norm, opt.speed);
+      SpeedResult r = SolveSpeed(o.problem, w.norm, opt.speed);
       if (r.status == SpeedStatus::kOk) {
-        solved.push_back({k, std::move(r)});
-      } else if (first_reason.empty()) {
-        first_reason = std::string("speed: ") + ToString(r.check.worst) + " " + r.message;
+        w.solved.push_back({k, std::move(r)});
+      } else if (!w.first.rejected()) {
+        w.first = {PlanStep::kSpeed,
+                   RejectReason::kSpeedFailed,
+                   0,
+                   -1,
+                   kNaN,
+                   kNaN,
+                   std::string(ToString(r.check.worst)) + " " + r.message};
       }
     }
-    std::sort(solved.begin(), solved.end(),
-              [](const Solved& a, const Solved& b) { return a.r.cost < b.r.cost; });
-    for (Solved& s : solved) {
-      Option& o = options[s.k];
-      const double lp = o.path->conflict_s;
-      // an obstacle still in its lane when the ego would enter it: arrive later, and retry
-      for (int repair = 0; repair < 3; ++repair) {
-        const double late = ObstacleLateness(snap, pred, s.r, *o.lanes, obstacles, cleared);
-        if (late <= 0.0) break;
-        o.problem.t_lo = std::max(o.problem.t_lo, s.r.t_e + late + 0.1);
-        if (!(o.problem.t_lo < o.problem.t_hi)) break;
-        SpeedResult again = SolveSpeed(o.problem, norm, opt.speed);
-        if (again.status != SpeedStatus::kOk) break;
-        s.r = std::move(again);
-      }
-      // a later vehicle in another lane arrives before the ego has left it: arrive earlier
-      for (int repair = 0; repair < 2; ++repair) {
-        const double early = LaterLateness(snap, s.r, o, j, later, cleared);
-        if (early <= 0.0) break;
-        o.problem.t_hi = std::min(o.problem.t_hi, s.r.t_e - early - 0.1);
-        if (!(o.problem.t_lo < o.problem.t_hi)) break;
-        SpeedResult again = SolveSpeed(o.problem, norm, opt.speed);
-        if (again.status != SpeedStatus::kOk) break;
-        s.r = std::move(again);
-      }
-      SpeedPlan plan;
-      plan.Append(s.r.profile);
-      const double exit_len = x.exit_line_s() > 0 ? o.path->path.length() - lp : 0.0;
-      const SpeedPlanResult exit =
-          PlanExitSpeed(s.r.v_end, exit_len, opt.exit_speed_mps,
-                        Curvature(o.path->path, lp, o.path->path.length()), opt.speed.limits);
-      if (exit.status != SpeedStatus::kOk) {
-        if (first_reason.empty()) first_reason = "exit speed: " + exit.message;
-        continue;
-      }
-      for (const Quintic& q : exit.plan.pieces) plan.Append(q);
-      Trajectory traj = SampleTrajectory(plan, o.path->path, snap.t, kPlanDt, 1.0);
-      while (traj.points.size() > 2 && traj.points.back().s > o.path->path.length() - 1.0) {
-        traj.points.pop_back();
-      }
-      // s-t constraints at the lanes' stations
-      std::string why =
-          clearing ? "" : CheckOrder(snap, pred, traj, *o.lanes, obstacles, later, j, cleared);
-      if (why.empty()) why = CheckDrivable(traj);
-      if (why.empty() && !clearing) why = CheckTtc(snap, pred, traj);
-      if (!why.empty()) {
-        if (first_reason.empty()) first_reason = why;
-        continue;
-      }
-      out.feasible = true;
-      if (j >= 0) {
-        const LaneCrossing& cj = (*o.lanes)[snap.vehicles[j].lane];
-        out.t_clear_j = cj.crosses ? traj.TimeAtStation(cj.ego_out) : snap.t;
-      }
-      out.trajectory = std::move(traj);
-      out.cost = s.r.cost;
-      out.pc = pcs[s.k];
-      out.t_e = s.r.t_e;
-      out.t_p = o.t_p;
-      out.t_f = o.t_f;
-      if (j >= 0) {
-        out.a_c = CooperativeAcceleration(std::max(o.d, 1e-3),
-                                          std::max(snap.vehicles[j].state.speed, 0.0), s.r.t_e);
-      }
-      return out;
+    std::sort(w.solved.begin(), w.solved.end(),
+              [](const SolvedProfile& a, const SolvedProfile& b) { return a.r.cost < b.r.cost; });
+  }
+
+  // One profile through the checks: arrival repaired for obstacles (later) and later vehicles
+  // (earlier), the exit profile to D, then order, drivability and TTC on the whole plan. True
+  // when it passes (`out` is the plan); else the first rejection is kept in `w`.
+  bool CheckProfile(const Cycle& c, CandidateWork& w, SolvedProfile& s, Attempt& out) const {
+    PointOption& o = w.options[s.k];
+    RepairArrival(c, w, o, s.r);
+    std::optional<Trajectory> traj = WithExit(c, o, s.r, w.first);
+    if (!traj) return false;
+    Rejection why;
+    if (!w.frame.clearing) why = CheckOrder(c.snap, w.pred, *traj, *o.lanes, w.frame, c.cleared);
+    if (!why.rejected()) why = CheckDrivable(*traj);
+    if (!why.rejected() && !w.frame.clearing) why = CheckTtc(c.snap, w.pred, *traj);
+    if (why.rejected()) {
+      if (!w.first.rejected()) w.first = why;
+      return false;
     }
-    out.reason = first_reason.empty() ? "no feasible speed profile" : first_reason;
-    if (!options.empty() && options.front().ok) {
-      out.t_p = options.front().t_p;
-      out.t_f = options.front().t_f;
+    const int j = w.frame.j;
+    out.feasible = true;
+    if (j >= 0) {
+      const LaneCrossing& cj = (*o.lanes)[c.snap.vehicles[j].lane];
+      out.t_clear_j = cj.crosses ? traj->TimeAtStation(cj.ego_out) : c.snap.t;
     }
-    return out;
+    out.trajectory = std::move(*traj);
+    out.cost = s.r.cost;
+    out.pc = w.pcs[s.k];
+    out.t_e = s.r.t_e;
+    out.t_p = o.t_p;
+    out.t_f = o.t_f;
+    if (j >= 0) {
+      out.a_c = CooperativeAcceleration(std::max(o.d, 1e-3),
+                                        std::max(c.snap.vehicles[j].state.speed, 0.0), s.r.t_e);
+    }
+    return true;
+  }
+
+  // The order repairs of step 2: an obstacle still in its lane when the ego would enter it means
+  // arrive later (up to 3 times), a later vehicle arriving before the ego has left its lane means
+  // arrive earlier (up to 2 times); each re-solves the quintic in the narrowed window.
+  void RepairArrival(const Cycle& c, const CandidateWork& w, PointOption& o, SpeedResult& r) const {
+    for (int repair = 0; repair < 3; ++repair) {
+      const double late =
+          ObstacleLateness(c.snap, w.pred, r, *o.lanes, w.frame.obstacles, c.cleared);
+      if (late <= 0.0) break;
+      o.problem.t_lo = std::max(o.problem.t_lo, r.t_e + late + 0.1);
+      if (!(o.problem.t_lo < o.problem.t_hi)) break;
+      SpeedResult again = SolveSpeed(o.problem, w.norm, opt.speed);
+      if (again.status != SpeedStatus::kOk) break;
+      r = std::move(again);
+    }
+    for (int repair = 0; repair < 2; ++repair) {
+      const double early = LaterLateness(c.snap, r, o, w.frame.j, w.frame.later, c.cleared);
+      if (early <= 0.0) break;
+      o.problem.t_hi = std::min(o.problem.t_hi, r.t_e - early - 0.1);
+      if (!(o.problem.t_lo < o.problem.t_hi)) break;
+      SpeedResult again = SolveSpeed(o.problem, w.norm, opt.speed);
+      if (again.status != SpeedStatus::kOk) break;
+      r = std::move(again);
+    }
+  }
+
+  // The quintic to P_c joined with the exit profile to D, sampled along the path; nullopt (the
+  // reason kept in `first` unless it holds one) when no exit profile fits.
+  std::optional<Trajectory> WithExit(const Cycle& c, const PointOption& o, const SpeedResult& r,
+                                     Rejection& first) const {
+    const double lp = o.path->conflict_s;
+    SpeedPlan plan;
+    plan.Append(r.profile);
+    const double exit_len = x.exit_line_s() > 0 ? o.path->path.length() - lp : 0.0;
+    const SpeedPlanResult exit =
+        PlanExitSpeed(r.v_end, exit_len, opt.exit_speed_mps,
+                      Curvature(o.path->path, lp, o.path->path.length()), opt.speed.limits);
+    if (exit.status != SpeedStatus::kOk) {
+      if (!first.rejected()) {
+        first = {PlanStep::kExitSpeed, RejectReason::kExitSpeedFailed, 0, -1, kNaN, kNaN,
+                 exit.message};
+      }
+      return std::nullopt;
+    }
+    for (const Quintic& q : exit.plan.pieces) plan.Append(q);
+    Trajectory traj = SampleTrajectory(plan, o.path->path, c.snap.t, kPlanDt, 1.0);
+    while (traj.points.size() > 2 && traj.points.back().s > o.path->path.length() - 1.0) {
+      traj.points.pop_back();
+    }
+    return traj;
   }
 
   CurvatureTable Curvature(const Path& path, double s_begin, double s_end) const {
@@ -630,9 +795,9 @@ struct IcmpPlanner::Impl {
   // how much earlier [s] the ego must be at P_c so that it has left the lane of every later
   // vehicle (other lanes than j's) t_PET before that vehicle arrives at its free speed. The time
   // to leave a lane after P_c is estimated at the end speed (the exit only accelerates).
-  template <class Option>
-  double LaterLateness(const PlanningSnapshot& snap, const SpeedResult& r, const Option& o, int j,
-                       const std::vector<int>& later, const std::vector<bool>& cleared) const {
+  double LaterLateness(const PlanningSnapshot& snap, const SpeedResult& r, const PointOption& o,
+                       int j, const std::vector<int>& later,
+                       const std::vector<bool>& cleared) const {
     double early = 0.0;
     const int j_lane = j >= 0 ? snap.vehicles[j].lane : -1;
     const double lp = o.path->conflict_s;
@@ -647,28 +812,25 @@ struct IcmpPlanner::Impl {
     return early;
   }
 
-  // obstacles clear each lane t_PET before the ego enters it; j and the later vehicles arrive
-  // t_PET after the ego has left it
-  std::string CheckOrder(const PlanningSnapshot& snap, const TrafficPrediction& pred,
-                         const Trajectory& traj, const std::vector<LaneCrossing>& lanes,
-                         const std::vector<int>& obstacles, const std::vector<int>& later, int j,
-                         const std::vector<bool>& cleared) const {
-    for (const int oi : obstacles) {
+  // Step 2 on the whole plan: obstacles clear each lane t_PET before the ego enters it; the later
+  // vehicles in lanes other than j's arrive (at their free speed) t_PET after the ego has left
+  // it; j and those behind it are covered by T_p and the TTC check.
+  Rejection CheckOrder(const PlanningSnapshot& snap, const TrafficPrediction& pred,
+                       const Trajectory& traj, const std::vector<LaneCrossing>& lanes,
+                       const CandidateFrame& f, const std::vector<bool>& cleared) const {
+    for (const int oi : f.obstacles) {
       const OncomingObservation& o = snap.vehicles[oi];
       const LaneCrossing& c = lanes[o.lane];
       if (!c.crosses || cleared[o.lane]) continue;
       const double t_clear = pred.TimeAtStation(oi, c.lane_out + o.box.length);
       const double t_in = traj.TimeAtStation(c.ego_in);
       if (t_in < t_clear + opt.t_pet_min_s) {
-        return "PET to obstacle " + std::to_string(o.id) + ": ego enters lane " +
-               std::to_string(o.lane) + " at " + FormatG(t_in - snap.t, 3) + " s, it clears at " +
-               FormatG(t_clear - snap.t, 3) + " s";
+        return {PlanStep::kOrder, RejectReason::kPetToObstacle, o.id, o.lane, t_in - snap.t,
+                t_clear - snap.t};
       }
     }
-    // vehicles arriving later in lanes other than j's (docs/design.md, ICMP step 2): at their free
-    // speed; j and those behind it are covered by T_p and the TTC check
-    const int j_lane = j >= 0 ? snap.vehicles[j].lane : -1;
-    for (const int wi : later) {
+    const int j_lane = f.j >= 0 ? snap.vehicles[f.j].lane : -1;
+    for (const int wi : f.later) {
       const OncomingObservation& w = snap.vehicles[wi];
       if (w.lane == j_lane) continue;
       const LaneCrossing& c = lanes[w.lane];
@@ -677,22 +839,24 @@ struct IcmpPlanner::Impl {
       const double t_arrive = snap.t + std::max(c.lane_in - w.s, 0.0) / v;
       const double t_out = traj.TimeAtStation(c.ego_out);
       if (t_out + opt.t_pet_min_s > t_arrive) {
-        return "PET to later vehicle " + std::to_string(w.id) + ": ego leaves lane " +
-               std::to_string(w.lane) + " at " + FormatG(t_out - snap.t, 3) + " s, it arrives at " +
-               FormatG(t_arrive - snap.t, 3) + " s";
+        return {PlanStep::kOrder, RejectReason::kPetToLaterVehicle, w.id, w.lane, t_out - snap.t,
+                t_arrive - snap.t};
       }
     }
-    return "";
+    return {};
   }
 
-  std::string CheckDrivable(const Trajectory& traj) const {
+  // Step 8 with the planner's vehicle model.
+  Rejection CheckDrivable(const Trajectory& traj) const {
     const DrivabilityReport r = checker->Check(traj);
-    return r.passed ? "" : "drivability: " + r.message;
+    if (r.passed) return {};
+    return {PlanStep::kDrivability, RejectReason::kNotDrivable, 0, -1, kNaN, kNaN, r.message};
   }
 
-  std::string CheckTtc(const PlanningSnapshot& snap, const TrafficPrediction& pred,
-                       const Trajectory& traj) const {
-    if (snap.vehicles.empty()) return "";
+  // Step 9 (eq. 18): TTC_k >= TTC_min against every predicted vehicle, every 0.1 s up to D.
+  Rejection CheckTtc(const PlanningSnapshot& snap, const TrafficPrediction& pred,
+                     const Trajectory& traj) const {
+    if (snap.vehicles.empty()) return {};
     std::vector<VehicleBox> boxes;
     for (const auto& v : snap.vehicles) boxes.push_back(v.box);
     TtcOptions ttc;
@@ -700,7 +864,7 @@ struct IcmpPlanner::Impl {
     ttc.inflate_m = opt.ttc_inflate_m;
     ttc.stop_below_s = opt.ttc_min_s;
     // only up to D: the plan's stretch beyond the exit line is not part of the crossing
-    // the samples up to D only (MinTtcAlong reads the samples, not the path)
+    // (MinTtcAlong reads the samples, not the path)
     const double d_time = traj.TimeAtStation(traj.path.length() - kExitExtension);
     Trajectory to_d;
     for (const TrajectoryPoint& p : traj.points) {
@@ -716,17 +880,21 @@ struct IcmpPlanner::Impl {
           }
         },
         ttc);
-    if (m.ttc < opt.ttc_min_s) {
-      return "TTC " + FormatG(m.ttc, 3) + " s to vehicle " +
-             std::to_string(m.vehicle >= 0 ? snap.vehicles[m.vehicle].id : -1) + " at " +
-             FormatG(m.t - snap.t, 3) + " s";
-    }
-    return "";
+    if (m.ttc >= opt.ttc_min_s) return {};
+    const int id = m.vehicle >= 0 ? snap.vehicles[m.vehicle].id : -1;
+    return {PlanStep::kTtc, RejectReason::kTtcBelowMin, id, -1, m.ttc, m.t - snap.t};
   }
 
   // --- the yield plan ---------------------------------------------------------------------
 
-  Trajectory StopPlan(const PlanningSnapshot& snap, double a0, bool& feasible) const {
+  struct StopPlan {
+    Trajectory trajectory;
+    bool feasible = false;  // a stop short of the first conflict zone within the car's limits
+  };
+
+  // Stop at the hold point (step 10), or, once the ego has crept past it, at the edge of the
+  // first conflict zone; comfortably if it can, else as hard as the car may.
+  StopPlan PlanStop(const PlanningSnapshot& snap, double a0) const {
     // along the previous path when the ego has left the nominal one, else the nominal path
     const Path& nominal = x.nominal_path();
     const PathProjection pn =
@@ -751,36 +919,24 @@ struct IcmpPlanner::Impl {
     if (dist <= 1e-3 && v0 < 0.05) v0 = 0.0;  // creeping at the line: stand
     const CurvatureTable curv =
         CurvatureTable::FromPath(path, s_ego, s_ego + std::max(dist, to_zone) + 1.0);
+    const SpeedLimits& lim = opt.speed.limits;
     SpeedPlanResult stop =
-        PlanComfortableStop(v0, Bound(a0, opt.speed.limits.a_min, opt.speed.limits.a_max), dist,
-                            curv, opt.speed.limits);
-    feasible = stop.status == SpeedStatus::kOk;
-    if (!feasible && to_zone > dist) {  // too close for the hold point: the zone's edge
-      stop = PlanComfortableStop(v0, Bound(a0, opt.speed.limits.a_min, opt.speed.limits.a_max),
-                                 to_zone, curv, opt.speed.limits);
-      feasible = stop.status == SpeedStatus::kOk;
+        PlanComfortableStop(v0, Bound(a0, lim.a_min, lim.a_max), dist, curv, lim);
+    if (stop.status != SpeedStatus::kOk && to_zone > dist) {  // too close: the zone's edge
+      stop = PlanComfortableStop(v0, Bound(a0, lim.a_min, lim.a_max), to_zone, curv, lim);
     }
-    if (!feasible) {  // brake as hard as the car may
-      SpeedLimits hard = opt.speed.limits;
+    if (stop.status != SpeedStatus::kOk) {  // brake as hard as the car may
+      SpeedLimits hard = lim;
       hard.a_min = -vehicle.max_decel_mps2;
       hard.jerk_min = -20.0;
       hard.jerk_max = 20.0;
       stop = PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), std::max(dist, to_zone),
                                  curv, hard);
-      feasible = stop.status == SpeedStatus::kOk;
     }
-    if (!feasible && snap.ego.speed < 0.1) {
+    if (stop.status != SpeedStatus::kOk && snap.ego.speed < 0.1) {
       // a car that practically stands, short of the lanes, can always stay where it is
       // (the quintic stop cannot start from a creep with a positive a_0 within millimetres)
-      feasible = true;
-      Trajectory stand;
-      stand.path = path;
-      const PathPoint q = path.At(s_ego);
-      for (double t = 0.0; t <= 3.0 + 1e-9; t += kPlanDt) {
-        stand.points.push_back(
-            {snap.t + t, s_ego, q.position, q.heading, q.curvature, 0.0, 0.0, 0.0});
-      }
-      return stand;
+      return {Stand(snap.t, path, s_ego), true};
     }
     // re-base the plan's stations onto the path (the plan starts at station 0)
     Trajectory traj = SampleTrajectory(stop.plan, path, snap.t, kPlanDt, 3.0);
@@ -791,214 +947,259 @@ struct IcmpPlanner::Impl {
       p.yaw = q.heading;
       p.curvature = q.curvature;
     }
-    return traj;
+    return {std::move(traj), stop.status == SpeedStatus::kOk};
+  }
+
+  // Standing at station s of `path` for 3 s from t.
+  static Trajectory Stand(double t, const Path& path, double s) {
+    Trajectory stand;
+    stand.path = path;
+    const PathPoint q = path.At(s);
+    for (double dt = 0.0; dt <= 3.0 + 1e-9; dt += kPlanDt) {
+      stand.points.push_back({t + dt, s, q.position, q.heading, q.curvature, 0.0, 0.0, 0.0});
+    }
+    return stand;
   }
 
   // --- the cycle --------------------------------------------------------------------------
 
+  // One 10 Hz cycle: observe, select the vehicles that matter, rolling safety, the candidates in
+  // order of arrival until one has a feasible plan, else keep a previous GO that still checks
+  // out, then decide GO, continue-and-clear or YIELD.
   PlanResult Plan(const PlanningSnapshot& snap) {
-    PlanResult result;
+    Cycle c{snap};
     path_cache.clear();
-    const Path& nominal = x.nominal_path();
-    const double ego_s = station.Update(nominal, snap.ego.position);
-    // a_0 from the previous plan while the tracking error is small (docs/design.md, ICMP step 6)
-    double a0 = snap.ego.accel;
-    if (!last_plan.empty()) {
-      const TrajectoryPoint ref = last_plan.At(snap.t);
-      if (Distance(ref.position, snap.ego.position) < opt.replan_error_m) a0 = ref.accel;
+    Run(c, Step::kObserve, [&] { Observe(c); });
+    Run(c, Step::kVehicles, [&] { SelectVehicles(c); });
+    Run(c, Step::kRollingSafety, [&] { RollingSafety(c); });
+    Run(c, Step::kSelectCandidates, [&] { SelectCandidates(c); });
+    TryCandidates(c);
+    Run(c, Step::kKeepPrevious, [&] { KeepPreviousPlan(c); });
+    Run(c, Step::kDecide, [&] { Decide(c); });
+    if (c.mismatch) c.result.message += " (rolling-safety mismatch)";
+    c.result.rolling_mismatch = c.mismatch;
+    for (std::size_t s = 0; s < c.step_ms.size(); ++s) {
+      c.result.step_times.push_back({kStepNames[s], c.step_ms[s]});
     }
-    std::vector<bool> entered, cleared;
-    LaneProgress(snap.ego, entered, cleared);
-    const bool in_zone = InsideLane(snap.ego, kCommitDepthM);
+    last_plan = c.result.trajectory;
+    return std::move(c.result);
+  }
 
-    // vehicles that still matter: not past the ego's path, in lanes the ego has not cleared
+  template <class F>
+  static void Run(Cycle& c, Step s, F&& step) {
+    const Timed t(c, s);
+    step();
+  }
+
+  // The ego's station and a_0 (from the previous plan while the tracking error is small, step 6),
+  // the lanes its footprint has entered and cleared, and whether it is committed to a lane.
+  void Observe(Cycle& c) {
+    c.ego_s = station.Update(x.nominal_path(), c.snap.ego.position);
+    c.a0 = c.snap.ego.accel;
+    if (!last_plan.empty()) {
+      const TrajectoryPoint ref = last_plan.At(c.snap.t);
+      if (Distance(ref.position, c.snap.ego.position) < opt.replan_error_m) c.a0 = ref.accel;
+    }
+    LaneProgress(c.snap.ego, c.entered, c.cleared);
+    c.in_zone = InsideLane(c.snap.ego, kCommitDepthM);
+  }
+
+  // Step 2: the vehicles that still matter (not past the ego's path, in lanes the ego has not
+  // cleared), their arrival at the conflict zone and whether they are committed.
+  void SelectVehicles(Cycle& c) const {
     const auto& lanes = x.oncoming_lanes();
-    std::vector<int> relevant;
-    std::vector<double> arrival(snap.vehicles.size(), kInf);
-    std::vector<bool> committed(snap.vehicles.size(), false);
-    for (std::size_t i = 0; i < snap.vehicles.size(); ++i) {
-      const OncomingObservation& v = snap.vehicles[i];
-      if (cleared[v.lane]) continue;
+    const std::size_t n = c.snap.vehicles.size();
+    c.arrival.assign(n, kInf);
+    c.committed.assign(n, false);
+    for (std::size_t i = 0; i < n; ++i) {
+      const OncomingObservation& v = c.snap.vehicles[i];
+      if (c.cleared[v.lane]) continue;
       // the reference point is past this lane's centreline: the ego is clearing it, and the
       // vehicles there can only be checked by TTC, not planned around
-      const bool past_centre = entered[v.lane] && snap.ego.position.x < lanes[v.lane].center_x;
+      const bool past_centre = c.entered[v.lane] && c.snap.ego.position.x < lanes[v.lane].center_x;
       const world::OncomingLane& lane = lanes[v.lane];
       if (v.s - v.box.length > lane.zone_out_s) continue;
       const double d_entry = lane.zone_in_s - v.s;
       const double speed = std::max(v.state.speed, 0.0);
-      arrival[i] = d_entry <= 0.0 ? 0.0 : speed > 0.1 ? d_entry / speed : kInf;
+      c.arrival[i] = d_entry <= 0.0 ? 0.0 : speed > 0.1 ? d_entry / speed : kInf;
       const double free_run = d_entry - speed * opt.candidate_reaction_s;
-      committed[i] =
+      c.committed[i] =
           d_entry <= 0.0 || speed * speed / (2.0 * opt.candidate_stop_decel_mps2) >= free_run;
       if (past_centre) continue;
-      relevant.push_back(static_cast<int>(i));
+      c.relevant.push_back(static_cast<int>(i));
     }
-    // rolling safety (step 11): the cooperating vehicle is not slowing as predicted
-    bool mismatch = false;
-    if (last_go && last_coop != 0 && snap.t - go_time >= opt.mismatch_grace_s) {
-      for (const int i : relevant) {
-        const OncomingObservation& v = snap.vehicles[i];
-        if (v.id != last_coop || !has_last_pc) continue;
-        const double d = lanes[v.lane].StationOf(last_pc) - v.s;
-        const double t_v = world::TimeToTravel(d, v.state.speed, v.state.accel, 40.0);
-        if (d > 0.0 && t_v < last_clear_j - snap.t + opt.t_pet_min_s) {
-          mismatch = true;
-          committed[i] = true;  // count on it no longer: an obstacle
-        }
-      }
-    }
-    std::stable_sort(relevant.begin(), relevant.end(),
-                     [&](int a, int b) { return arrival[a] < arrival[b]; });
-    std::vector<int> candidates;
-    for (const int i : relevant) {
-      if (!committed[i] && static_cast<int>(candidates.size()) < opt.max_candidates) {
-        candidates.push_back(i);
-      }
-    }
-    // preceding vehicle (not past the ego's path) of each vehicle in its lane
-    auto preceding = [&](int i) -> const OncomingObservation* {
-      const OncomingObservation& v = snap.vehicles[i];
-      const OncomingObservation* best = nullptr;
-      for (const int k : relevant) {
-        const OncomingObservation& o = snap.vehicles[k];
-        if (o.lane == v.lane && o.s > v.s && (best == nullptr || o.s < best->s)) best = &o;
-      }
-      return best;
-    };
+  }
 
-    // try the candidates in order of arrival (step 10)
-    Attempt chosen;
-    int chosen_index = -1;
-    std::vector<int> tried;
-    auto attempt_for = [&](int c_pos) {
-      const int j = c_pos >= 0 ? candidates[c_pos] : -1;
-      std::vector<int> obstacles, later;
-      const double arrival_j = j >= 0 ? arrival[j] : kInf;
-      for (const int i : relevant) {
-        if (i == j) continue;
-        if (committed[i] || arrival[i] < arrival_j) {
-          obstacles.push_back(i);
-        } else {
-          later.push_back(i);
+  // Step 11: once the grace time after GO has passed, the cooperating vehicle reaching P_c before
+  // the ego has cleared its lane + t_PET (at its constant-acceleration extrapolation) is a
+  // mismatch; that vehicle is then an obstacle.
+  void RollingSafety(Cycle& c) const {
+    if (!last_go || last_coop == 0 || c.snap.t - go_time < opt.mismatch_grace_s) return;
+    const auto& lanes = x.oncoming_lanes();
+    for (const int i : c.relevant) {
+      const OncomingObservation& v = c.snap.vehicles[i];
+      if (v.id != last_coop || !has_last_pc) continue;
+      const double d = lanes[v.lane].StationOf(last_pc) - v.s;
+      const double t_v = world::TimeToTravel(d, v.state.speed, v.state.accel, 40.0);
+      if (d > 0.0 && t_v < last_clear_j - c.snap.t + opt.t_pet_min_s) {
+        c.mismatch = true;
+        c.committed[i] = true;  // count on it no longer: an obstacle
+      }
+    }
+  }
+
+  // Step 2: the relevant vehicles by arrival; the leading max_candidates uncommitted ones are
+  // the cooperation candidates (§5.4).
+  void SelectCandidates(Cycle& c) const {
+    std::stable_sort(c.relevant.begin(), c.relevant.end(),
+                     [&](int a, int b) { return c.arrival[a] < c.arrival[b]; });
+    for (const int i : c.relevant) {
+      if (!c.committed[i] && static_cast<int>(c.candidates.size()) < opt.max_candidates) {
+        c.candidates.push_back(i);
+      }
+    }
+  }
+
+  // How candidate j (-1: none) is framed: every committed vehicle and every one arriving before
+  // j goes first, the others after the ego; j's leader in its lane feeds the following GMM.
+  CandidateFrame FrameOf(const Cycle& c, int j) const {
+    CandidateFrame f;
+    f.j = j;
+    const double arrival_j = j >= 0 ? c.arrival[j] : kInf;
+    for (const int i : c.relevant) {
+      if (i == j) continue;
+      (c.committed[i] || c.arrival[i] < arrival_j ? f.obstacles : f.later).push_back(i);
+    }
+    if (j >= 0) {
+      const OncomingObservation& v = c.snap.vehicles[j];
+      for (const int k : c.relevant) {
+        const OncomingObservation& o = c.snap.vehicles[k];
+        if (o.lane == v.lane && o.s > v.s && (f.preceding == nullptr || o.s < f.preceding->s)) {
+          f.preceding = &o;
         }
       }
-      Attempt a =
-          Try(snap, ego_s, a0, j, obstacles, later, cleared, j >= 0 ? preceding(j) : nullptr);
+    }
+    return f;
+  }
+
+  // Step 10: the candidates in order of arrival; the first with a feasible plan is the
+  // cooperating vehicle, those before it are predicted to preempt. Every attempt is logged.
+  void TryCandidates(Cycle& c) {
+    const auto attempt = [&](int j) {
+      Attempt a = TryCandidate(c, FrameOf(c, j));
       CandidateRecord rec;
-      rec.vehicle_id = j >= 0 ? snap.vehicles[j].id : 0;
-      rec.lane = j >= 0 ? snap.vehicles[j].lane : -1;
+      rec.vehicle_id = j >= 0 ? c.snap.vehicles[j].id : 0;
+      rec.lane = j >= 0 ? c.snap.vehicles[j].lane : -1;
       rec.feasible = a.feasible;
       rec.t_p = a.t_p;
       rec.t_f = a.t_f;
       rec.t_e = a.t_e;
       rec.a_c = a.a_c;
       rec.conflict_points = a.points;
-      rec.reason = a.reason;
-      result.candidates.push_back(rec);
+      rec.rejection = a.rejection;
+      rec.reason = a.rejection.Message();
+      c.result.candidates.push_back(std::move(rec));
       return a;
     };
-    if (candidates.empty()) {
-      chosen = attempt_for(-1);
-    } else {
-      for (std::size_t c = 0; c < candidates.size(); ++c) {
-        chosen = attempt_for(static_cast<int>(c));
-        if (chosen.feasible) {
-          chosen_index = candidates[c];
-          break;
-        }
-        tried.push_back(candidates[c]);
-      }
+    if (c.candidates.empty()) {
+      c.chosen = attempt(-1);
+      return;
     }
-
-    // no new plan, but the previous GO still checks out against what is seen now: keep it
-    // (plans converge instead of flickering between GO and YIELD; step 11 re-plans on mismatch)
-    if (!chosen.feasible && last_go && last_coop != 0 && !mismatch && !last_plan.empty() &&
-        Distance(last_plan.At(snap.t).position, snap.ego.position) < opt.replan_error_m) {
-      int j = -1;
-      for (std::size_t c = 0; c < candidates.size(); ++c) {
-        if (snap.vehicles[candidates[c]].id == last_coop) j = candidates[c];
+    for (const int j : c.candidates) {
+      c.chosen = attempt(j);
+      if (c.chosen.feasible) {
+        c.chosen_index = j;
+        return;
       }
-      if (j >= 0) {
-        std::vector<int> obstacles, later;
-        for (const int i : relevant) {
-          if (i == j) continue;
-          (committed[i] || arrival[i] < arrival[j] ? obstacles : later).push_back(i);
-        }
-        const TrafficPrediction pred = PredictTraffic(
-            snap, opt.prediction_idm, last_coop, opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
-        Trajectory rest = last_plan;
-        rest.points.erase(
-            std::remove_if(rest.points.begin(), rest.points.end(),
-                           [&](const TrajectoryPoint& p) { return p.t < snap.t - 1e-9; }),
-            rest.points.end());
-        const auto crossings = Sweep(rest.path, rest.points.empty() ? 0.0 : rest.points[0].s);
-        if (rest.points.size() > 2 &&
-            CheckOrder(snap, pred, rest, crossings, obstacles, later, j, cleared).empty() &&
-            CheckTtc(snap, pred, rest).empty()) {
-          chosen.feasible = true;
-          chosen.trajectory = std::move(rest);
-          chosen.pc = last_pc;
-          chosen.t_clear_j = last_clear_j;
-          chosen_index = j;
-          tried.clear();
-          for (const int i : candidates) {
-            if (i == j) break;
-            tried.push_back(i);
-          }
-          result.message = "keep the previous plan: it still checks out";
-        }
-      }
+      c.tried.push_back(j);
     }
+  }
 
-    if (chosen.feasible) {
-      result.decision = PlanDecision::kGo;
-      result.trajectory = chosen.trajectory;
-      result.cooperating_vehicle = chosen_index >= 0 ? snap.vehicles[chosen_index].id : 0;
-      for (const int i : tried) result.predicted_preempt.push_back(snap.vehicles[i].id);
-      if (result.message.empty()) {
-        result.message = chosen_index >= 0
-                             ? "go before vehicle " + std::to_string(result.cooperating_vehicle)
-                             : "go: no cooperation candidate";
+  // No new plan, but the previous GO still checks out against what is seen now: keep it (plans
+  // converge instead of flickering between GO and YIELD; step 11 re-plans on a mismatch).
+  void KeepPreviousPlan(Cycle& c) const {
+    if (c.chosen.feasible || !last_go || last_coop == 0 || c.mismatch || last_plan.empty() ||
+        Distance(last_plan.At(c.snap.t).position, c.snap.ego.position) >= opt.replan_error_m) {
+      return;
+    }
+    int j = -1;
+    for (const int i : c.candidates) {
+      if (c.snap.vehicles[i].id == last_coop) j = i;
+    }
+    if (j < 0) return;
+    CandidateFrame f = FrameOf(c, j);
+    const TrafficPrediction pred = PredictTraffic(c.snap, opt.prediction_idm, last_coop,
+                                                  opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
+    Trajectory rest = last_plan;
+    std::erase_if(rest.points, [&](const TrajectoryPoint& p) { return p.t < c.snap.t - 1e-9; });
+    const auto crossings = Sweep(rest.path, rest.points.empty() ? 0.0 : rest.points[0].s);
+    if (rest.points.size() <= 2 ||
+        CheckOrder(c.snap, pred, rest, crossings, f, c.cleared).rejected() ||
+        CheckTtc(c.snap, pred, rest).rejected()) {
+      return;
+    }
+    c.chosen.feasible = true;
+    c.chosen.trajectory = std::move(rest);
+    c.chosen.pc = last_pc;
+    c.chosen.t_clear_j = last_clear_j;
+    c.chosen_index = j;
+    c.tried.clear();
+    for (const int i : c.candidates) {
+      if (i == j) break;
+      c.tried.push_back(i);
+    }
+    c.result.message = "keep the previous plan: it still checks out";
+  }
+
+  // Step 10's decision: GO with the chosen plan; else stop before the first conflict zone if the
+  // ego still can, or, inside a lane or too close to stop short of it, continue and clear
+  // (step 11).
+  void Decide(Cycle& c) {
+    PlanResult& r = c.result;
+    if (c.chosen.feasible) {
+      r.decision = PlanDecision::kGo;
+      r.trajectory = c.chosen.trajectory;
+      r.cooperating_vehicle = c.chosen_index >= 0 ? c.snap.vehicles[c.chosen_index].id : 0;
+      for (const int i : c.tried) r.predicted_preempt.push_back(c.snap.vehicles[i].id);
+      if (r.message.empty()) {
+        r.message = c.chosen_index >= 0
+                        ? "go before vehicle " + std::to_string(r.cooperating_vehicle)
+                        : "go: no cooperation candidate";
       }
-      if (!last_go || last_coop != result.cooperating_vehicle) go_time = snap.t;
+      if (!last_go || last_coop != r.cooperating_vehicle) go_time = c.snap.t;
       last_go = true;
-      last_coop = result.cooperating_vehicle;
-      last_pc = chosen.pc;
-      has_last_pc = chosen_index >= 0;
-      last_clear_j = chosen.t_clear_j;
-    } else {
-      // no feasible GO: stop before the first conflict zone if the ego still can; inside a lane
-      // (or too close to stop short of it) the ego continues and clears (step 11)
-      bool stop_ok = false;
-      Trajectory stop = StopPlan(snap, a0, stop_ok);
-      Attempt clear;
-      if (in_zone || !stop_ok) {
-        clear = Try(snap, ego_s, a0, -1, {}, {}, cleared, nullptr, /*clearing=*/true);
-        if (!clear.feasible && last_go && !last_plan.empty()) {
-          clear.feasible = true;
-          clear.trajectory = last_plan;
-        }
-      }
-      if (clear.feasible) {
-        result.decision = PlanDecision::kGo;
-        result.trajectory = std::move(clear.trajectory);
-        result.cooperating_vehicle = last_coop;
-        result.message = in_zone ? "inside a conflict zone: continue and clear"
-                                 : "too close to stop before the conflict zone: continue and clear";
-      } else {
-        result.decision = PlanDecision::kYield;
-        result.trajectory = std::move(stop);
-        for (const int i : tried) result.predicted_preempt.push_back(snap.vehicles[i].id);
-        result.message = stop_ok ? "yield: no feasible candidate" : "yield: emergency stop";
-        last_go = false;
-        last_coop = 0;
-        has_last_pc = false;
+      last_coop = r.cooperating_vehicle;
+      last_pc = c.chosen.pc;
+      has_last_pc = c.chosen_index >= 0;
+      last_clear_j = c.chosen.t_clear_j;
+      return;
+    }
+    StopPlan stop = PlanStop(c.snap, c.a0);
+    Attempt clear;
+    if (c.in_zone || !stop.feasible) {
+      CandidateFrame f;
+      f.clearing = true;
+      clear = TryCandidate(c, f);
+      if (!clear.feasible && last_go && !last_plan.empty()) {
+        clear.feasible = true;
+        clear.trajectory = last_plan;
       }
     }
-    if (mismatch) result.message += " (rolling-safety mismatch)";
-    result.rolling_mismatch = mismatch;
-    last_plan = result.trajectory;
-    return result;
+    if (clear.feasible) {
+      r.decision = PlanDecision::kGo;
+      r.trajectory = std::move(clear.trajectory);
+      r.cooperating_vehicle = last_coop;
+      r.message = c.in_zone ? "inside a conflict zone: continue and clear"
+                            : "too close to stop before the conflict zone: continue and clear";
+      return;
+    }
+    r.decision = PlanDecision::kYield;
+    r.trajectory = std::move(stop.trajectory);
+    for (const int i : c.tried) r.predicted_preempt.push_back(c.snap.vehicles[i].id);
+    r.message = stop.feasible ? "yield: no feasible candidate" : "yield: emergency stop";
+    last_go = false;
+    last_coop = 0;
+    has_last_pc = false;
   }
 };
 

@@ -1,0 +1,123 @@
+// The ICMP cycle as named steps (planner/icmp/icmp_planner.cpp): every step is timed into the
+// plan, and every rejected candidate says which step rejected it and why, as data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "planner/icmp/icmp_planner.h"
+#include "world/intersection.h"
+
+namespace turnlab::planner {
+namespace {
+
+struct Scene {
+  vehicles::VehicleParams vehicle;
+  vehicles::ControllerParams controller;
+  world::Intersection x{world::IntersectionParams{}, vehicle.box(), vehicle.rear_overhang_m};
+  IcmpOptions options = [] {
+    IcmpOptions o;
+    o.conflict_model = ConflictModel::kNominal;
+    return o;
+  }();
+};
+
+// The ego `before` metres short of the hold point at `speed`, and vehicles given as (lane,
+// seconds to its conflict zone at 12 m/s).
+PlanningSnapshot Approach(const Scene& s, double before, double speed,
+                          const std::vector<std::pair<int, double>>& vehicles) {
+  PlanningSnapshot snap;
+  snap.t = 5.0;
+  const PathPoint p = s.x.nominal_path().At(s.x.hold_s(s.options.hold_margin_m) - before);
+  snap.ego.t = snap.t;
+  snap.ego.position = p.position;
+  snap.ego.yaw = p.heading;
+  snap.ego.speed = speed;
+  int id = 1;
+  for (const auto& [lane_index, arrival] : vehicles) {
+    const world::OncomingLane& lane = s.x.oncoming_lanes()[lane_index];
+    OncomingObservation v;
+    v.id = id++;
+    v.lane = lane_index;
+    v.s = lane.zone_in_s - 12.0 * arrival;
+    v.box = VehicleBox{4.7, 1.85};
+    v.state.t = snap.t;
+    v.state.position = lane.PositionAt(v.s - v.box.length / 2.0);
+    v.state.yaw = std::atan2(lane.direction.y, lane.direction.x);
+    v.state.speed = 12.0;
+    snap.vehicles.push_back(v);
+  }
+  return snap;
+}
+
+TEST(IcmpSteps, EveryStepOfTheCycleIsTimedInOrder) {
+  const Scene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  const PlanResult r = planner.Plan(Approach(s, 15.0, 8.0, {}));
+  const std::vector<std::string> expected = {
+      "observe",         "vehicles",      "rolling_safety", "select_candidates",
+      "conflict_points", "time_bounds",   "paths",          "speed_profiles",
+      "checks",          "keep_previous", "decide"};
+  ASSERT_EQ(r.step_times.size(), expected.size());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(r.step_times[i].step, expected[i]);
+    EXPECT_GE(r.step_times[i].ms, 0.0);
+    sum += r.step_times[i].ms;
+  }
+  EXPECT_GT(sum, 0.0);
+  // an empty road: one attempt without a candidate, feasible, no rejection
+  EXPECT_EQ(r.decision, PlanDecision::kGo) << r.message;
+  ASSERT_EQ(r.candidates.size(), 1u);
+  EXPECT_EQ(r.candidates[0].vehicle_id, 0);
+  EXPECT_FALSE(r.candidates[0].rejection.rejected());
+  EXPECT_EQ(r.candidates[0].reason, "");
+}
+
+TEST(IcmpSteps, ARejectedCandidateNamesItsStepReasonAndVehicle) {
+  const Scene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  // standing at the hold point; a vehicle 1 s from lane 0 (committed: an obstacle), and one 2 s
+  // behind it in the same lane (the candidate): the first must clear before the ego enters
+  const PlanResult r = planner.Plan(Approach(s, 0.0, 0.0, {{0, 1.0}, {0, 3.0}}));
+  ASSERT_FALSE(r.candidates.empty());
+  for (const CandidateRecord& c : r.candidates) {
+    EXPECT_EQ(c.reason, c.rejection.Message());
+    if (c.feasible) continue;
+    EXPECT_NE(c.rejection.step, PlanStep::kNone) << c.reason;
+    if (c.rejection.reason == RejectReason::kTfNotBelowTp) {
+      EXPECT_GE(c.rejection.a, std::min(c.rejection.b, s.options.t_max_s)) << c.reason;
+      EXPECT_EQ(c.rejection.vehicle, c.vehicle_id);
+    }
+    if (c.rejection.reason == RejectReason::kPetToObstacle) {
+      EXPECT_LT(c.rejection.a, c.rejection.b + s.options.t_pet_min_s) << c.reason;
+    }
+  }
+}
+
+TEST(IcmpSteps, ABlockedLaneRejectsTheCandidateBeforeAnyPathWithTfAgainstTp) {
+  const Scene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  // lane 0: a vehicle standing in its conflict zone (an obstacle that never clears it) and the
+  // candidate 4 s out in lane 1: T_f is beyond every T_p, so no path is built
+  PlanningSnapshot snap = Approach(s, 0.0, 0.0, {{0, 1.0}, {1, 4.0}});
+  OncomingObservation& blocker = snap.vehicles[0];
+  const world::OncomingLane& lane0 = s.x.oncoming_lanes()[0];
+  blocker.s = lane0.zone_in_s + 1.0;
+  blocker.state.position = lane0.PositionAt(blocker.s - blocker.box.length / 2.0);
+  blocker.state.speed = 0.0;
+  const PlanResult r = planner.Plan(snap);
+  ASSERT_FALSE(r.candidates.empty());
+  const CandidateRecord& c = r.candidates.front();
+  EXPECT_EQ(c.vehicle_id, 2);
+  EXPECT_FALSE(c.feasible);
+  EXPECT_EQ(c.rejection.step, PlanStep::kTimeBounds) << c.reason;
+  EXPECT_EQ(c.rejection.reason, RejectReason::kTfNotBelowTp) << c.reason;
+  EXPECT_EQ(c.rejection.vehicle, 2);
+  EXPECT_GE(c.rejection.a, c.rejection.b) << c.reason;
+  EXPECT_EQ(r.decision, PlanDecision::kYield);
+}
+
+}  // namespace
+}  // namespace turnlab::planner
