@@ -29,7 +29,7 @@ double ParseFps(const std::string& text) {
 }
 
 render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
-                                         const world::IntersectionParams& params) {
+                                         const world::Intersection& intersection) {
   render::RenderOptions o;
   {
     const std::string& s = flags.size;
@@ -69,9 +69,7 @@ render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
     }
   }
   // bird's-eye framing: the box, the ego's approach and the oncoming lanes before the turn
-  const double a = 0.5 * params.median_width_m +
-                   std::max(params.approach_lanes, params.exit_lanes) * params.lane_width_m;
-  const double stop = a + params.crosswalk_width_m + params.stop_line_gap_m;
+  const double stop = intersection.stop_line_distance();
   o.camera.center_x = -0.35 * stop;
   o.camera.center_y = -0.05 * stop;
   o.camera.half_extent = 2.6 * stop;
@@ -81,9 +79,12 @@ render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
 int RenderRunFolder(const fs::path& dir, const RenderFlags& flags) {
   const double fps = ParseFps(flags.fps);
   const ReplayRun run = ReadRunFolder(dir);
-  const render::RenderOptions options = ParseRenderOptions(flags, run.scene.intersection);
+  const world::Intersection intersection(run.scene.intersection,
+                                         {run.scene.ego_length_m, run.scene.ego_width_m},
+                                         run.scene.ego_rear_overhang_m);
+  const render::RenderOptions options = ParseRenderOptions(flags, intersection);
   const std::vector<render::FrameScene> frames = ToFrameScenes(run, fps);
-  render::SceneRenderer renderer(options, ToStaticScene(run.scene.intersection));
+  render::SceneRenderer renderer(options, ToStaticScene(intersection));
 
   if (flags.benchmark) {
     using Clock = std::chrono::steady_clock;

@@ -25,10 +25,11 @@ struct RenderFlags {
   bool wanted() const { return !video.empty() || !frames.empty(); }
 };
 
-/// Render options for `flags` and the run's geometry (bird's-eye view framed on the turn).
-/// Throws BadInput naming the flag (--size, --fps, --camera) for a bad value.
+/// Render options for `flags` and the run's intersection (bird's-eye view framed on the turn,
+/// from its stop-line distance). Throws BadInput naming the flag (--size, --fps, --camera) for a
+/// bad value.
 render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
-                                         const world::IntersectionParams& params);
+                                         const world::Intersection& intersection);
 /// The --fps value; throws BadInput naming --fps unless it is a number in [1, 240].
 double ParseFps(const std::string& text);
 

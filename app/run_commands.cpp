@@ -77,7 +77,7 @@ int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out,
                 const RenderFlags& render = {}) {
   if (render.wanted()) {  // bad render flags are bad input before anything is simulated
     ParseFps(render.fps);
-    ParseRenderOptions(render, scenario.intersection);
+    ParseRenderOptions(render, sim::MakeIntersection(scenario));
   }
   const sim::RunLog log = sim::RunScenario(scenario);
   std::filesystem::create_directories(out);

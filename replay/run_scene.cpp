@@ -277,15 +277,16 @@ ReplayRun ReadRunFolder(const fs::path& dir) {
   return run;
 }
 
-render::StaticScene ToStaticScene(const world::IntersectionParams& p) {
+render::StaticScene ToStaticScene(const world::Intersection& intersection) {
   using render::Marking;
   using render::SurfaceKind;
   render::StaticScene s;
+  const world::IntersectionParams& p = intersection.params();
   const double w = p.lane_width_m, m = 0.5 * p.median_width_m;
-  const double a = m + std::max(p.approach_lanes, p.exit_lanes) * w;  // box_half
+  const double a = intersection.box_half();
   const double cw = p.crosswalk_width_m;
-  const double stop = a + cw + p.stop_line_gap_m;
-  const double e = stop + p.approach_length_m;
+  const double stop = intersection.stop_line_distance();
+  const double e = stop + p.approach_length_m;  // the end of every leg
   const auto cross = [&](double h) {
     return std::vector<Vec2>{{-h, -e}, {h, -e}, {h, -h}, {e, -h}, {e, h},   {h, h},
                              {h, e},   {-h, e}, {-h, h}, {-e, h}, {-e, -h}, {-h, -h}};

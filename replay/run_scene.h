@@ -86,9 +86,10 @@ std::string SceneJson(const sim::Scenario& scenario);
 /// \"abc\" is not a number") for missing or malformed files.
 ReplayRun ReadRunFolder(const std::filesystem::path& dir);
 
-/// The static scene of the intersection: grass, sidewalks, asphalt cross (box_half wide), medians,
-/// lane lines, edge lines, stop lines and crosswalks on all four legs.
-render::StaticScene ToStaticScene(const world::IntersectionParams& params);
+/// The static scene of the intersection: grass, sidewalks, asphalt cross (box_half() wide),
+/// medians, lane lines, edge lines, stop lines (at stop_line_distance()) and crosswalks on all
+/// four legs.
+render::StaticScene ToStaticScene(const world::Intersection& intersection);
 
 /// The frame at time `t` [s]: the ego from the nearest ego.csv row (chassis pose and wheels),
 /// oncoming vehicles interpolated between the 10 Hz tracks.csv rows and tinted by their driver's

@@ -116,7 +116,8 @@ TEST(RunScene, FramesCoverTheLoggedTimeAtTheFrameRate) {
 }
 
 TEST(RunScene, StaticSceneOfTheDefaultIntersection) {
-  const render::StaticScene s = ToStaticScene(world::IntersectionParams{});
+  const render::StaticScene s =
+      ToStaticScene(world::Intersection(world::IntersectionParams{}, VehicleBox{}, 1.0));
   ASSERT_EQ(s.stop_lines.size(), 4u);
   // east leg: stop line at 11.5 + 4 + 1 = 16.5 m across the westbound approach y = 1 .. 11.5
   EXPECT_NEAR(s.stop_lines[0].a.x, 16.5, 1e-12);
