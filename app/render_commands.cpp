@@ -8,14 +8,14 @@
 
 #include "app/cli.h"
 #include "app/render_flags.h"
+#include "logs/run_folder.h"
 #include "render/frame_export.h"
 #include "replay/run_scene.h"
+#include "sim/simulation.h"
 
 namespace turnlab::app {
 
 namespace fs = std::filesystem;
-using replay::ReadRunFolder;
-using replay::ReplayRun;
 using replay::ToFrameScenes;
 using replay::ToStaticScene;
 
@@ -78,12 +78,11 @@ render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
 
 int RenderRunFolder(const fs::path& dir, const RenderFlags& flags) {
   const double fps = ParseFps(flags.fps);
-  const ReplayRun run = ReadRunFolder(dir);
-  const world::Intersection intersection(run.scene.intersection,
-                                         {run.scene.ego_length_m, run.scene.ego_width_m},
-                                         run.scene.ego_rear_overhang_m);
+  const sim::RunLog log = logs::ReadRunFolder(dir);  // RunFolderError: FILE:LINE, exit 2
+  if (log.ego.empty()) throw logs::RunFolderError((dir / "ego.csv").string() + ": no rows");
+  const world::Intersection intersection = sim::MakeIntersection(log.scenario);
   const render::RenderOptions options = ParseRenderOptions(flags, intersection);
-  const std::vector<render::FrameScene> frames = ToFrameScenes(run, fps);
+  const std::vector<render::FrameScene> frames = ToFrameScenes(log, fps);
   render::SceneRenderer renderer(options, ToStaticScene(intersection));
 
   if (flags.benchmark) {

@@ -33,9 +33,11 @@ render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
 /// The --fps value; throws BadInput naming --fps unless it is a number in [1, 240].
 double ParseFps(const std::string& text);
 
-/// Renders the run folder `dir` as asked by `flags` (video and/or PNG frames); prints what was
-/// written. Returns 0, or 1 after printing the error when the video could not be encoded (the
-/// PNG frames are kept). Throws BadInput for bad flags or a malformed run folder.
+/// Renders the run folder `dir`, read by logs::ReadRunFolder, as asked by `flags` (video and/or
+/// PNG frames); prints what was written. Returns 0, or 1 after printing the error when the video
+/// could not be encoded (the PNG frames are kept). Throws BadInput for bad flags,
+/// logs::RunFolderError ("FILE:LINE: what") for a malformed run folder or one without ego rows,
+/// sim::ScenarioError for a bad scenario.yaml (all std::invalid_argument: exit 2).
 int RenderRunFolder(const std::filesystem::path& dir, const RenderFlags& flags);
 
 /// Adds --video, --frames, --camera, --size, --fps to `cmd`, stored in `flags`.

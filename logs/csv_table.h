@@ -1,6 +1,6 @@
 // Reading the CSV files of a run folder (docs/outputs.md) by column name, with errors that name
-// the file and line: shared by `turnlab score` (logs/run_folder.h) and `turnlab render`
-// (replay/run_scene.h).
+// the file and line, for the one reader of a run folder (logs/run_folder.h), which `turnlab
+// score` and `turnlab render` share.
 #pragma once
 
 #include <filesystem>

@@ -305,7 +305,7 @@ RunLog ReadRunFolder(const fs::path& dir) {
   if (!fs::exists(scenario, ec)) {
     throw RunFolderError(scenario.string() +
                          ": missing (run folders written before scenario.yaml existed cannot be "
-                         "re-scored: run the scenario again)");
+                         "re-scored or rendered: run the scenario again)");
   }
   log.scenario = LoadScenarioFile(scenario);
   ReadSummary(dir / "summary.json", log);

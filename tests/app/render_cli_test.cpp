@@ -1,5 +1,6 @@
 // `turnlab run --video`, `turnlab render RUN_DIR`, run as a user would: the MP4 ffprobe sees,
-// live and from-logs frames identical, bad flags and malformed run folders exit 2.
+// live and from-logs frames identical, the road from scenario.yaml, bad flags and malformed run
+// folders exit 2.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -82,6 +83,30 @@ TEST_F(RenderCli, RenderFromLogsGivesTheSameFramesAsLive) {
   // the frames differ over time (the ego moves): a constant picture would pass the check above
   EXPECT_NE(Slurp(dir_ / "live_frames" / "frame_000000.png"),
             Slurp(dir_ / "live_frames" / "frame_000020.png"));
+}
+
+TEST_F(RenderCli, RenderReadsTheRoadFromScenarioYamlNotSceneJson) {
+  ASSERT_EQ(live_.exit_code, 0) << live_.output;
+  const fs::path folder = dir_ / "no_scene_json";
+  fs::create_directories(folder);
+  for (const auto& e : fs::directory_iterator(dir_ / "run")) {
+    if (e.is_regular_file() && e.path().filename() != "scene.json") {
+      fs::copy_file(e.path(), folder / e.path().filename());
+    }
+  }
+  const Result r = Cli("render " + folder.string() + " --frames " +
+                       (dir_ / "no_scene_json_frames").string() + " --size 320x180 --fps 10");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* name : {"frame_000000.png", "frame_000020.png"}) {
+    EXPECT_EQ(Slurp(dir_ / "live_frames" / name), Slurp(dir_ / "no_scene_json_frames" / name))
+        << name;
+  }
+  // without scenario.yaml there is no road to draw: exit 2 naming the file
+  fs::remove(folder / "scenario.yaml");
+  const Result r2 = Cli("render " + folder.string() + " --frames " + (dir_ / "never2").string());
+  EXPECT_EQ(r2.exit_code, 2) << r2.output;
+  EXPECT_NE(r2.output.find("scenario.yaml: missing"), std::string::npos) << r2.output;
+  EXPECT_FALSE(fs::exists(dir_ / "never2"));
 }
 
 TEST_F(RenderCli, ChaseCameraRendersFromLogs) {

@@ -1,9 +1,11 @@
-// Run folder -> render scenes (replay/run_scene.h): known answers for the conversion of the logs.
+// Run log -> render scenes (replay/run_scene.h): known answers for the conversion of a small
+// sim::RunLog built by hand.
 #include "replay/run_scene.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace turnlab::replay {
@@ -12,38 +14,58 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 // A run of 0.3 s: the ego heading north (quaternion of +90 deg about z), vehicle 3 going south
-// at 10 m/s in both recording rows, vehicle 4 only in the first row, vehicle 3 yielding and
+// at 10 m/s in both recording instants, vehicle 4 only in the first, vehicle 3 yielding and
 // cooperating, vehicle 4 preempting.
-ReplayRun SmallRun() {
-  ReplayRun run;
+sim::RunLog SmallRun() {
+  sim::RunLog log;
+  log.scenario.planner.name = "icmp";
   for (int k = 0; k <= 30; ++k) {
-    EgoRow e;
-    e.t = 0.01 * k;
-    e.x = 2.75;
-    e.y = -20.0 + 0.08 * k;
-    e.speed = 8.0;
-    e.chassis = {2.75, -18.6 + 0.08 * k, 0.7};
-    e.chassis_orientation = {0.0, 0.0, std::sin(kPi / 4), std::cos(kPi / 4)};
-    run.ego.push_back(e);
+    sim::EgoSample e;
+    e.state.t = 0.01 * k;
+    e.state.position = {2.75, -20.0 + 0.08 * k};
+    e.state.yaw = kPi / 2;
+    e.state.speed = 8.0;
+    e.chassis = {2.75, -18.6 + 0.08 * k, 0.7, std::cos(kPi / 4), 0.0, 0.0, std::sin(kPi / 4)};
+    log.ego.push_back(e);
   }
-  run.tracks = {{0.0, 3, -2.75, 20.0, 0.0, -10.0, -kPi / 2, 4.6, 1.8},
-                {0.0, 4, -6.25, 30.0, 0.0, -10.0, -kPi / 2, 4.6, 1.8},
-                {0.1, 3, -2.75, 19.0, 0.0, -10.0, -kPi / 2, 4.6, 1.8}};
-  run.drivers = {{0.0, 3, "yield", -0.40},
-                 {0.0, 4, "preempt", -999.0},
-                 {0.1, 3, "yield", -0.10},
-                 {0.1, 4, "preempt", -999.0}};
-  PlanRow p;
+  const auto Vehicle = [](double t, int id, double x, double y, world::Decision decision,
+                          double a_c) {
+    sim::VehicleSample v;
+    v.t = t;
+    v.id = id;
+    v.state.t = t;
+    v.state.position = {x, y};
+    v.state.yaw = -kPi / 2;
+    v.state.speed = 10.0;
+    v.box = {4.6, 1.8};
+    v.memory.decision = decision;
+    v.memory.a_c = a_c;
+    return v;
+  };
+  const double kUndefined = std::numeric_limits<double>::infinity();  // drivers.csv's -999
+  log.vehicles = {Vehicle(0.0, 3, -2.75, 20.0, world::Decision::kYield, -0.40),
+                  Vehicle(0.0, 4, -6.25, 30.0, world::Decision::kPreempt, kUndefined),
+                  Vehicle(0.1, 3, -2.75, 19.0, world::Decision::kYield, -0.10)};
+  log.record_times = {0.0, 0.1};
+  sim::PlanRecord p;
   p.t = 0.0;
-  p.decision = "go";
-  p.cooperating_vehicle = 3;
-  p.message = "cooperating with #3";
-  p.conflict_points = {{-2.0, 1.0}, {-2.5, 1.5}};
-  p.trajectory = {{0.0, 2.75, -20.0, 8.0}, {0.2, 2.75, -18.4, 8.0}, {0.4, 2.75, -16.8, 8.0}};
-  run.plans = {p};
-  run.duration_s = 0.3;
-  run.scene.planner = "icmp";
-  return run;
+  p.result.decision = planner::PlanDecision::kGo;
+  p.result.cooperating_vehicle = 3;
+  p.result.message = "cooperating with #3";
+  planner::CandidateRecord c;
+  c.vehicle_id = 3;
+  c.conflict_points = {{-2.0, 1.0}, {-2.5, 1.5}};
+  p.result.candidates = {c};
+  for (int k = 0; k < 3; ++k) {
+    TrajectoryPoint q;
+    q.t = 0.2 * k;
+    q.position = {2.75, -20.0 + 1.6 * k};
+    q.speed = 8.0;
+    p.result.trajectory.points.push_back(q);
+  }
+  log.plans = {p};
+  log.end_time = 0.3;
+  return log;
 }
 
 const render::Vehicle* Find(const render::FrameScene& f, const std::string& label) {
@@ -53,7 +75,7 @@ const render::Vehicle* Find(const render::FrameScene& f, const std::string& labe
   return nullptr;
 }
 
-TEST(RunScene, OncomingVehicleIsInterpolatedBetweenTenHertzRows) {
+TEST(RunScene, OncomingVehicleIsInterpolatedBetweenTenHertzInstants) {
   const render::FrameScene f = ToFrameScene(SmallRun(), 0.05);
   const render::Vehicle* v = Find(f, "#3");
   ASSERT_NE(v, nullptr);
@@ -62,7 +84,7 @@ TEST(RunScene, OncomingVehicleIsInterpolatedBetweenTenHertzRows) {
   EXPECT_NEAR(v->pose.yaw, -kPi / 2, 1e-12);
 }
 
-TEST(RunScene, VehicleMissingFromTheNextRowCarriesOnAtItsVelocity) {
+TEST(RunScene, VehicleMissingFromTheNextInstantCarriesOnAtItsVelocity) {
   const render::Vehicle* v = Find(ToFrameScene(SmallRun(), 0.05), "#4");
   ASSERT_NE(v, nullptr);
   EXPECT_NEAR(v->pose.position.y, 30.0 - 10.0 * 0.05, 1e-9);
@@ -74,16 +96,16 @@ TEST(RunScene, RolesComeFromDriversAndTheCooperatingVehicleOfThePlan) {
   ASSERT_NE(Find(f, "#4"), nullptr);
   EXPECT_EQ(Find(f, "#3")->role, render::VehicleRole::kCooperating);  // plan overrides yield
   EXPECT_EQ(Find(f, "#4")->role, render::VehicleRole::kPreempting);
-  ReplayRun run = SmallRun();
-  run.plans[0].cooperating_vehicle = 0;
+  sim::RunLog run = SmallRun();
+  run.plans[0].result.cooperating_vehicle = 0;
   const render::FrameScene g = ToFrameScene(run, 0.15);
   ASSERT_NE(Find(g, "#3"), nullptr);
   EXPECT_EQ(Find(g, "#3")->role, render::VehicleRole::kYielding);
-  EXPECT_EQ(Find(g, "#4"), nullptr);  // not in the 0.1 s row: left the road
+  EXPECT_EQ(Find(g, "#4"), nullptr);  // not at the 0.1 s instant: left the road
 }
 
-TEST(RunScene, EgoComesFromTheNearestRowWithChassisYawAndWheels) {
-  const render::FrameScene f = ToFrameScene(SmallRun(), 0.104);  // nearest row t = 0.10
+TEST(RunScene, EgoComesFromTheNearestSampleWithChassisYawAndWheels) {
+  const render::FrameScene f = ToFrameScene(SmallRun(), 0.104);  // nearest sample t = 0.10
   const render::Vehicle* ego = Find(f, "ego");
   ASSERT_NE(ego, nullptr);
   EXPECT_EQ(ego->role, render::VehicleRole::kEgo);
@@ -96,7 +118,7 @@ TEST(RunScene, EgoComesFromTheNearestRowWithChassisYawAndWheels) {
 TEST(RunScene, HudShowsTheCooperatingVehiclesAcAgainstH) {
   const render::FrameScene f = ToFrameScene(SmallRun(), 0.12);
   ASSERT_TRUE(f.hud.a_c.has_value());
-  EXPECT_DOUBLE_EQ(*f.hud.a_c, -0.10);  // drivers.csv of #3 at t = 0.1
+  EXPECT_DOUBLE_EQ(*f.hud.a_c, -0.10);  // the driver of #3 at t = 0.1
   EXPECT_DOUBLE_EQ(*f.hud.threshold_h, -0.15);
   EXPECT_DOUBLE_EQ(*f.hud.ego_speed, 8.0);
   EXPECT_EQ(f.hud.decision, "go, #3 predicted to yield");
@@ -111,8 +133,9 @@ TEST(RunScene, PathStartsAtTheEgoAndKeepsThePlanAfterT) {
 }
 
 TEST(RunScene, FramesCoverTheLoggedTimeAtTheFrameRate) {
-  EXPECT_EQ(ToFrameScenes(SmallRun(), 10.0).size(), 4u);   // 0, 0.1, 0.2, 0.3
-  EXPECT_EQ(ToFrameScenes(SmallRun(), 30.0).size(), 10u);  // 0 .. 0.3 in 1/30 s
+  EXPECT_EQ(ToFrameScenes(SmallRun(), 10.0).size(), 4u);    // 0, 0.1, 0.2, 0.3
+  EXPECT_EQ(ToFrameScenes(SmallRun(), 30.0).size(), 10u);   // 0 .. 0.3 in 1/30 s
+  EXPECT_TRUE(ToFrameScenes(sim::RunLog{}, 10.0).empty());  // no ego sample, no frame
 }
 
 TEST(RunScene, StaticSceneOfTheDefaultIntersection) {
