@@ -13,7 +13,6 @@
 #include "common/atomic_file.h"
 #include "eval/metrics.h"
 #include "logs/outputs.h"
-#include "replay/run_scene.h"
 #include "sim/embedded_scenarios.h"
 #include "sim/scenario_loader.h"
 #include "sim/simulation.h"
@@ -71,8 +70,8 @@ void ApplyOverrides(sim::Scenario& s, const RunFlags& f) {
   sim::MakePlanner(s.planner.name, s, sim::MakeIntersection(s));
 }
 
-// Simulates `scenario`, writes its outputs (scene.json first, for rendering) into `out`, and
-// renders them from the folder when `render` asks for a video or frames.
+// Simulates `scenario`, writes its outputs and scene.json into `out`, and renders them from the
+// folder (logs::ReadRunFolder) when `render` asks for a video or frames.
 int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out,
                 const RenderFlags& render = {}) {
   if (render.wanted()) {  // bad render flags are bad input before anything is simulated
@@ -81,7 +80,7 @@ int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out,
   }
   const sim::RunLog log = sim::RunScenario(scenario);
   std::filesystem::create_directories(out);
-  WriteFileAtomic(out / "scene.json", replay::SceneJson(scenario));
+  WriteFileAtomic(out / "scene.json", logs::SceneJson(scenario));
   auto files = logs::WriteRunOutputs(log, out);
   files.insert(files.begin(), out / "scene.json");
   const eval::TimingStats timing = eval::PlannerTiming(log);

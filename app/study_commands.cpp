@@ -28,7 +28,6 @@
 #include "common/atomic_file.h"
 #include "logs/outputs.h"
 #include "planner/icmp/icmp_planner.h"
-#include "replay/run_scene.h"
 #include "sim/simulation.h"
 #include "study/study.h"
 #include "study/study_report.h"
@@ -127,7 +126,7 @@ void RunOne(const study::StudyRun& run, const fs::path& out, bool keep_logs, boo
          {std::pair{out / "case", is_case}, std::pair{out / "runs" / run.id, keep_logs}}) {
       if (!wanted) continue;
       fs::create_directories(dir);
-      WriteFileAtomic(dir / "scene.json", replay::SceneJson(run.resolved));
+      WriteFileAtomic(dir / "scene.json", logs::SceneJson(run.resolved));
       logs::WriteRunOutputs(log, dir);
     }
   } catch (const std::exception& e) {

@@ -31,6 +31,15 @@ void Append(std::string& out, const char* fmt, Args... args) {
   out.append(buf, static_cast<std::size_t>(std::max(0, std::min(n, 511))));
 }
 
+// Writes the fields of a VisitFields struct into a JSON object (scene.json's "intersection").
+struct JsonWriter {
+  Json& j;
+  void operator()(const FieldInfo& f, double& x) { j[std::string(f.name)] = x; }
+  void operator()(const FieldInfo& f, int& x) { j[std::string(f.name)] = x; }
+  void operator()(const FieldInfo& f, bool& x) { j[std::string(f.name)] = x; }
+  void operator()(const FieldInfo& f, std::string& x) { j[std::string(f.name)] = x; }
+};
+
 // JSON number or null for non-finite values
 Json Num(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
@@ -236,6 +245,25 @@ std::string SummaryJson(const RunLog& log) {
   j["metrics"] = Json::parse(eval::MetricsJson(log));  // eval/metrics.h, docs/metrics.md
   j["tracking"] = Json::parse(eval::TrackingJson(eval::ComputeTracking(log)));
   RoundJsonNumbers(j);  // 11.37, not 11.370000000000001 (common/format.h)
+  return j.dump(2) + "\n";
+}
+
+std::string SceneJson(const sim::Scenario& scenario) {
+  Json j;
+  j["scenario"] = scenario.name;
+  j["planner"] = scenario.planner.name;
+  Json inter = Json::object();
+  JsonWriter w{inter};
+  world::IntersectionParams params = scenario.intersection;
+  params.VisitFields(w);
+  j["intersection"] = inter;
+  const auto& v = scenario.ego.vehicle;
+  j["ego"] = {{"length_m", v.length_m},
+              {"width_m", v.width_m},
+              {"height_m", v.height_m},
+              {"rear_overhang_m", v.rear_overhang_m},
+              {"wheel_radius_m", v.wheel_radius_m}};
+  j["threshold_h_mps2"] = scenario.planner.icmp.threshold_h_mps2;
   return j.dump(2) + "\n";
 }
 

@@ -19,6 +19,12 @@ std::string DriversCsv(const sim::RunLog& log);
 std::string PlansJsonl(const sim::RunLog& log);
 std::string SummaryJson(const sim::RunLog& log);
 
+/// scene.json (docs/outputs.md): the scenario and planner names, the intersection parameters, the
+/// ego's box and wheel radius and the planner's threshold H, for scripts (scripts/study_figures.py
+/// reads H from it). Not written by WriteRunOutputs; nothing in turnlab reads it back (the
+/// renderer takes the same values from scenario.yaml).
+std::string SceneJson(const sim::Scenario& scenario);
+
 /// Writes every output of `log` into `dir` (created if missing). Returns the written paths.
 std::vector<std::filesystem::path> WriteRunOutputs(const sim::RunLog& log,
                                                    const std::filesystem::path& dir);

@@ -2,28 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <utility>
 
 namespace turnlab::replay {
 namespace {
 
-using Json = nlohmann::ordered_json;
 using sim::EgoSample;
 using sim::PlanRecord;
 using sim::RunLog;
 using sim::VehicleSample;
 
 constexpr double kEps = 1e-6;
-
-struct JsonWriter {
-  Json& j;
-  void operator()(const FieldInfo& f, double& x) { j[std::string(f.name)] = x; }
-  void operator()(const FieldInfo& f, int& x) { j[std::string(f.name)] = x; }
-  void operator()(const FieldInfo& f, bool& x) { j[std::string(f.name)] = x; }
-  void operator()(const FieldInfo& f, std::string& x) { j[std::string(f.name)] = x; }
-};
 
 render::Vec3 PositionOf(const vehicles::Pose3& p) { return {p.x, p.y, p.z}; }
 render::Quaternion OrientationOf(const vehicles::Pose3& p) { return {p.qx, p.qy, p.qz, p.qw}; }
@@ -73,25 +63,6 @@ std::string Ids(const std::vector<int>& ids) {
 }
 
 }  // namespace
-
-std::string SceneJson(const sim::Scenario& scenario) {
-  Json j;
-  j["scenario"] = scenario.name;
-  j["planner"] = scenario.planner.name;
-  Json inter = Json::object();
-  JsonWriter w{inter};
-  world::IntersectionParams params = scenario.intersection;
-  params.VisitFields(w);
-  j["intersection"] = inter;
-  const auto& v = scenario.ego.vehicle;
-  j["ego"] = {{"length_m", v.length_m},
-              {"width_m", v.width_m},
-              {"height_m", v.height_m},
-              {"rear_overhang_m", v.rear_overhang_m},
-              {"wheel_radius_m", v.wheel_radius_m}};
-  j["threshold_h_mps2"] = scenario.planner.icmp.threshold_h_mps2;
-  return j.dump(2) + "\n";
-}
 
 render::StaticScene ToStaticScene(const world::Intersection& intersection) {
   using render::Marking;

@@ -5,7 +5,6 @@
 // live and from-logs videos are the same by construction.
 #pragma once
 
-#include <string>
 #include <vector>
 
 #include "render/scene.h"
@@ -14,9 +13,6 @@
 #include "world/intersection.h"
 
 namespace turnlab::replay {
-
-/// Serialises the scene information of `scenario` as scene.json text (docs/outputs.md).
-std::string SceneJson(const sim::Scenario& scenario);
 
 /// The static scene of the intersection: grass, sidewalks, asphalt cross (box_half() wide),
 /// medians, lane lines, edge lines, stop lines (at stop_line_distance()) and crosswalks on all
