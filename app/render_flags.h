@@ -25,16 +25,19 @@ struct RenderFlags {
   bool wanted() const { return !video.empty() || !frames.empty(); }
 };
 
-/// Render options for `flags` and the run's geometry (bird's-eye view framed on the turn).
-/// Throws BadInput naming the flag (--size, --fps, --camera) for a bad value.
+/// Render options for `flags` and the run's intersection (bird's-eye view framed on the turn,
+/// from its stop-line distance). Throws BadInput naming the flag (--size, --fps, --camera) for a
+/// bad value.
 render::RenderOptions ParseRenderOptions(const RenderFlags& flags,
-                                         const world::IntersectionParams& params);
+                                         const world::Intersection& intersection);
 /// The --fps value; throws BadInput naming --fps unless it is a number in [1, 240].
 double ParseFps(const std::string& text);
 
-/// Renders the run folder `dir` as asked by `flags` (video and/or PNG frames); prints what was
-/// written. Returns 0, or 1 after printing the error when the video could not be encoded (the
-/// PNG frames are kept). Throws BadInput for bad flags or a malformed run folder.
+/// Renders the run folder `dir`, read by logs::ReadRunFolder, as asked by `flags` (video and/or
+/// PNG frames); prints what was written. Returns 0, or 1 after printing the error when the video
+/// could not be encoded (the PNG frames are kept). Throws BadInput for bad flags,
+/// logs::RunFolderError ("FILE:LINE: what") for a malformed run folder or one without ego rows,
+/// sim::ScenarioError for a bad scenario.yaml (all std::invalid_argument: exit 2).
 int RenderRunFolder(const std::filesystem::path& dir, const RenderFlags& flags);
 
 /// Adds --video, --frames, --camera, --size, --fps to `cmd`, stored in `flags`.
