@@ -585,7 +585,8 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
   }
   if (!IsFinite(req.start) || !IsFinite(req.conflict_point) || !IsFinite(req.destination) ||
       !std::isfinite(req.start_heading) || !std::isfinite(req.exit_heading) ||
-      (req.initial_curvature && !std::isfinite(*req.initial_curvature))) {
+      (req.initial_curvature && !std::isfinite(*req.initial_curvature)) ||
+      (req.conflict_heading && !std::isfinite(*req.conflict_heading))) {
     res.message = "non-finite input";
     return res;
   }
@@ -600,7 +601,8 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
   p.p0 = req.start;
   p.h0 = Heading(req.start_heading);
   p.pc = req.conflict_point;
-  p.u = (req.destination - req.conflict_point) / exit_chord;
+  p.u = req.conflict_heading ? Heading(*req.conflict_heading)
+                             : (req.destination - req.conflict_point) / exit_chord;
   p.pinned_curvature = req.initial_curvature;
   p.q = BezierEnergyMatrix(4, o.w_velocity, o.w_acceleration, o.w_jerk);
   const double handle_min = o.min_handle_fraction * chord;

@@ -94,6 +94,7 @@ struct BezierPathRequest {
   Vec2 destination;                         // [m] D, where the path joins the exit lane
   double exit_heading = 0.0;                // [rad] exit-lane heading at D
   std::optional<double> initial_curvature;  // [1/m] kappa(0) to start with, when given
+  std::optional<double> conflict_heading;   // [rad] the tangent u at P_c; default: toward D
 };
 
 enum class PathStatus {

@@ -274,6 +274,9 @@ struct IcmpPlanner::Impl {
       }
     }
     req.conflict_point = pc;
+    if (opt.path_tangent == PathTangent::kTurn) {  // P_c as a point of the turn (step 5)
+      req.conflict_heading = nominal.HeadingAt(nominal.Project(pc).s);
+    }
     req.destination = nominal.PositionAt(x.exit_line_s() + opt.exit_join_m);
     req.exit_heading = nominal.HeadingAt(x.exit_line_s() + opt.exit_join_m);
     BezierPathOptions popt = opt.path;
@@ -645,7 +648,7 @@ struct IcmpPlanner::Impl {
     for (const PointOption& o : w.options) {
       if (o.ok) problems.push_back(o.problem);
     }
-    w.norm = PoolNormalisation(problems, opt.speed);
+    w.norm = Normalisation(problems, opt.speed);
     for (std::size_t k = 0; k < w.options.size(); ++k) {
       const PointOption& o = w.options[k];
       if (!o.ok) {

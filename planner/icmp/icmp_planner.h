@@ -32,6 +32,10 @@ namespace turnlab::planner {
 /// Where conflict points come from (§3.4): the GMMs, or the nominal crossing of each lane.
 enum class ConflictModel { kGmm, kNominal };
 
+/// The path's tangent at P_c (step 5): the nominal turn's there (P_c as a point of the turn), or
+/// a ray toward D (the earlier reading: a hook that made lane-0 points unreachable).
+enum class PathTangent { kTurn, kTowardD };
+
 struct IcmpOptions {
   // cooperation criteria (§3.3, §4.2)
   double threshold_h_mps2 = -0.15;         // H [m/s^2]
@@ -41,6 +45,8 @@ struct IcmpOptions {
   double candidate_stop_decel_mps2 = 3.0;  // "comfortably" [m/s^2]
   // conflict points (§3.4)
   ConflictModel conflict_model = ConflictModel::kGmm;
+  // the earlier reading stays the default until the turn's tangent is safe (docs/results.md)
+  PathTangent path_tangent = PathTangent::kTowardD;
   std::string models;       // folder of leading.yaml and following.yaml; empty: the shipped models
   int conflict_points = 8;  // K per candidate (mean, quantiles, last P_c)
   double crossing_band_m = 4.0;  // P_c within this of the nominal crossing along the lane
@@ -106,6 +112,13 @@ struct IcmpOptions {
                           Range::Any(),
                           {"gmm", "nominal"}},
                 conflict_model);
+    VisitChoice(v,
+                FieldInfo{"path_tangent",
+                          "",
+                          "tangent of the path at P_c: the nominal turn's, or toward D",
+                          Range::Any(),
+                          {"turn", "toward_d"}},
+                path_tangent);
     v(FieldInfo{"models", "",
                 "folder with the conflict-point models leading.yaml and following.yaml (turnlab "
                 "gmm fit), relative to the scenario file; empty: the shipped models"},

@@ -415,6 +415,15 @@ SpeedCheck CheckQuintic(const Quintic& q, const SpeedProblem& p, const SpeedLimi
 // ---------------------------------------------------------------------------------------------
 // normalisation and cost
 
+SpeedNormalisation FixedNormalisation(const SpeedOptions& o) {
+  return {0.0, o.jerk_range_m2ps5, 0.0, o.time_range_s};
+}
+
+SpeedNormalisation Normalisation(const std::vector<SpeedProblem>& problems, const SpeedOptions& o) {
+  return o.normalisation == NormalisationMode::kFixed ? FixedNormalisation(o)
+                                                      : PoolNormalisation(problems, o);
+}
+
 double SpeedCost(double jerk_integral, double duration, const SpeedNormalisation& n, double alpha) {
   const auto w = [](double x, double lo, double hi) {
     return hi > lo ? (x - lo) / (hi - lo) : 0.0;

@@ -36,9 +36,19 @@
 
 namespace turnlab::planner {
 
+/// How W_1 and W_2 of eq. 16.a are normalised: on fixed ranges, the same in every cycle
+/// (FixedNormalisation), or min-max over each candidate's feasible grid (PoolNormalisation, the
+/// earlier reading, whose optimum drifts far above the fastest feasible time as the jerk
+/// integral falls like T^-5).
+enum class NormalisationMode { kFixed, kPooled };
+
 struct SpeedOptions {
-  double alpha = 0.5;        // [-] weight of the jerk term (16.a)
-  int time_grid = 16;        // [-] T_e samples of the bracketing pass
+  double alpha = 0.5;  // [-] weight of the jerk term (16.a)
+  // pooled stays the default until the fixed reading is part of a safe ICMP (docs/results.md)
+  NormalisationMode normalisation = NormalisationMode::kPooled;
+  double jerk_range_m2ps5 = 20.0;  // [m^2/s^5] W_1 = int j^2 dt / this (fixed normalisation)
+  double time_range_s = 15.0;      // [s] W_2 = T_e / this (fixed normalisation)
+  int time_grid = 16;              // [-] T_e samples of the bracketing pass
   int speed_grid = 4;        // [-] extra v_end samples per T_e (besides the optimum and the ends)
   bool polish = true;        // [-] NLopt COBYLA polishing after the grid and golden section
   int max_evaluations = 12;  // [-] NLopt evaluation budget
@@ -48,6 +58,18 @@ struct SpeedOptions {
   template <class V>
   void VisitFields(V&& v) {
     v(FieldInfo{"alpha", "", "weight of the jerk term against time", Range::Probability()}, alpha);
+    VisitChoice(v,
+                FieldInfo{"normalisation",
+                          "",
+                          "W_1, W_2 on fixed ranges or min-max over each candidate's grid",
+                          Range::Any(),
+                          {"fixed", "pooled"}},
+                normalisation);
+    v(FieldInfo{"jerk_range_m2ps5", "m^2/s^5", "jerk-integral range of the fixed normalisation",
+                Range::Positive()},
+      jerk_range_m2ps5);
+    v(FieldInfo{"time_range_s", "s", "time range of the fixed normalisation", Range::Positive()},
+      time_range_s);
     v(FieldInfo{"time_grid", "", "T_e samples of the bracketing pass", Range::AtLeast(2)},
       time_grid);
     v(FieldInfo{"speed_grid", "", "extra v_end samples per T_e", Range::AtLeast(0)}, speed_grid);
@@ -163,6 +185,13 @@ struct SpeedNormalisation {
 /// ranges (every W is 0). Solutions may fall slightly outside the ranges (W is not clamped).
 SpeedNormalisation PoolNormalisation(const std::vector<SpeedProblem>& problems,
                                      const SpeedOptions& options = {});
+/// The fixed ranges: int j^2 on [0, options.jerk_range_m2ps5], T_e on [0, options.time_range_s].
+SpeedNormalisation FixedNormalisation(const SpeedOptions& options);
+
+/// options.normalisation's ranges for the problems of one candidate.
+SpeedNormalisation Normalisation(const std::vector<SpeedProblem>& problems,
+                                 const SpeedOptions& options);
+
 /// alpha W_1(jerk_integral) + (1 - alpha) W_2(duration).
 double SpeedCost(double jerk_integral, double duration, const SpeedNormalisation& n, double alpha);
 

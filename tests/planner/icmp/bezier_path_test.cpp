@@ -66,6 +66,21 @@ TEST(BezierPath, P3ConflictPointAndDestinationAreCollinear) {
   EXPECT_GT(r.lambda, 0.0);
 }
 
+TEST(BezierPath, AGivenConflictHeadingIsTheTangentAtPcOfBothSegments) {
+  BezierPathRequest q = LeftTurn();
+  q.conflict_heading = 0.75 * kPi;  // the turn's own tangent, not the ray toward D
+  const BezierPathResult r = PlanBezierPath(q);
+  ASSERT_EQ(r.status, PathStatus::kOk) << r.message;
+  const Vec2 a = q.conflict_point - r.approach.control[3];
+  EXPECT_NEAR(Cross(a, Heading(0.75 * kPi)) / Norm(a), 0.0, 1e-12);
+  EXPECT_GT(Dot(a, Heading(0.75 * kPi)), 0.0);
+  EXPECT_NEAR(AngleDiff(r.path.HeadingAt(r.conflict_station), 0.75 * kPi), 0.0, 1e-3);
+  // and without it the tangent points at D, as before
+  const BezierPathResult toward_d = PlanBezierPath(LeftTurn());
+  const Vec2 b = LeftTurn().conflict_point - toward_d.approach.control[3];
+  EXPECT_NEAR(Cross(b, LeftTurn().destination - LeftTurn().conflict_point), 0.0, 1e-9);
+}
+
 TEST(BezierPath, LeftTurnStaysWithinTheCurvatureBound) {
   const BezierPathOptions o;
   const BezierPathResult r = PlanBezierPath(LeftTurn(), o);

@@ -119,5 +119,25 @@ TEST(IcmpSteps, ABlockedLaneRejectsTheCandidateBeforeAnyPathWithTfAgainstTp) {
   EXPECT_EQ(r.decision, PlanDecision::kYield);
 }
 
+TEST(IcmpSteps, FromTheHoldPointALaneZeroPointIsReachableAlongTheTurnsTangent) {
+  // standing at the hold point, a vehicle 8 s from lane 0: the hook toward D needs more
+  // curvature than the car has (design.md, ICMP step 5); the turn's own tangent does not
+  Scene hook;
+  hook.options.path_tangent = PathTangent::kTowardD;
+  Scene turn;
+  turn.options.path_tangent = PathTangent::kTurn;
+  IcmpPlanner a(hook.x, hook.vehicle, hook.controller, hook.options, ConflictModels{});
+  IcmpPlanner b(turn.x, turn.vehicle, turn.controller, turn.options, ConflictModels{});
+  const PlanResult with_hook = a.Plan(Approach(hook, 0.0, 0.0, {{0, 8.0}}));
+  const PlanResult with_turn = b.Plan(Approach(turn, 0.0, 0.0, {{0, 8.0}}));
+  ASSERT_EQ(with_hook.candidates.size(), 1u);
+  ASSERT_EQ(with_turn.candidates.size(), 1u);
+  EXPECT_FALSE(with_hook.candidates[0].feasible);
+  EXPECT_EQ(with_hook.candidates[0].rejection.step, PlanStep::kPath)
+      << with_hook.candidates[0].reason;
+  EXPECT_TRUE(with_turn.candidates[0].feasible) << with_turn.candidates[0].reason;
+  EXPECT_EQ(with_turn.decision, PlanDecision::kGo);
+}
+
 }  // namespace
 }  // namespace turnlab::planner

@@ -329,5 +329,29 @@ TEST(QuinticSpeed, TrajectorySamplesTheProfileAlongThePath) {
   EXPECT_NEAR(before.a, after.a, 1e-6);
 }
 
+TEST(SpeedNormalisation, FixedRangesAreTheSameWhateverTheOtherConflictPoints) {
+  SpeedOptions o;
+  o.normalisation = NormalisationMode::kFixed;
+  o.jerk_range_m2ps5 = 20.0;
+  o.time_range_s = 15.0;
+  SpeedProblem a;
+  a.v0 = 8.0;
+  a.length = 30.0;
+  a.t_lo = 3.0;
+  a.t_hi = 12.0;
+  a.v_end_min = 2.0;
+  a.v_end_max = 10.0;
+  SpeedProblem b = a;
+  b.length = 60.0;
+  const SpeedNormalisation one = Normalisation({a}, o), two = Normalisation({a, b}, o);
+  EXPECT_EQ(one.jerk_max, two.jerk_max);
+  EXPECT_EQ(one.time_max, two.time_max);
+  // W_1 = int j^2 / 20, W_2 = T / 15 (eq. 16.a on fixed ranges)
+  EXPECT_DOUBLE_EQ(SpeedCost(10.0, 6.0, one, 0.5), 0.5 * 10.0 / 20.0 + 0.5 * 6.0 / 15.0);
+  // pooled ranges move with the other conflict point
+  o.normalisation = NormalisationMode::kPooled;
+  EXPECT_NE(Normalisation({a}, o).time_max, Normalisation({a, b}, o).time_max);
+}
+
 }  // namespace
 }  // namespace turnlab::planner
