@@ -398,6 +398,7 @@ struct IcmpPlanner::Impl {
     kVehicles,
     kRollingSafety,
     kSelectCandidates,
+    kPredict,
     kConflictPoints,
     kTimeBounds,
     kPaths,
@@ -408,9 +409,13 @@ struct IcmpPlanner::Impl {
     kCount
   };
   static constexpr std::array<std::string_view, static_cast<std::size_t>(Step::kCount)> kStepNames =
-      {"observe",         "vehicles",      "rolling_safety", "select_candidates",
-       "conflict_points", "time_bounds",   "paths",          "speed_profiles",
-       "checks",          "keep_previous", "decide"};
+      {"observe",        "vehicles",        "rolling_safety", "select_candidates",
+       "predict",        "conflict_points", "time_bounds",    "paths",
+       "speed_profiles", "checks",          "keep_previous",  "decide"};
+
+  static_assert(std::none_of(kStepNames.begin(), kStepNames.end(),
+                             [](std::string_view n) { return n.empty(); }),
+                "every Step has a name");
 
   // What the steps of one cycle share.
   struct Cycle {
@@ -450,8 +455,11 @@ struct IcmpPlanner::Impl {
   // drivability and TTC checks; the first that passes is the candidate's plan.
   Attempt TryCandidate(Cycle& c, const CandidateFrame& f) {
     const int j_id = f.j >= 0 ? c.snap.vehicles[f.j].id : 0;
-    CandidateWork w{f, PredictTraffic(c.snap, opt.prediction_idm, j_id, opt.threshold_h_mps2, kInf,
-                                      opt.t_max_s + 5.0)};
+    CandidateWork w{f, [&] {
+                      const Timed t(c, Step::kPredict);
+                      return PredictTraffic(c.snap, opt.prediction_idm, j_id, opt.threshold_h_mps2,
+                                            kInf, opt.t_max_s + 5.0);
+                    }()};
     Attempt out;
     {
       const Timed t(c, Step::kConflictPoints);

@@ -56,9 +56,9 @@ TEST(IcmpSteps, EveryStepOfTheCycleIsTimedInOrder) {
   IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
   const PlanResult r = planner.Plan(Approach(s, 15.0, 8.0, {}));
   const std::vector<std::string> expected = {
-      "observe",         "vehicles",      "rolling_safety", "select_candidates",
-      "conflict_points", "time_bounds",   "paths",          "speed_profiles",
-      "checks",          "keep_previous", "decide"};
+      "observe",        "vehicles",        "rolling_safety", "select_candidates",
+      "predict",        "conflict_points", "time_bounds",    "paths",
+      "speed_profiles", "checks",          "keep_previous",  "decide"};
   ASSERT_EQ(r.step_times.size(), expected.size());
   double sum = 0.0;
   for (std::size_t i = 0; i < expected.size(); ++i) {
