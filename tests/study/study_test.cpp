@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <set>
 #include <string>
@@ -222,6 +224,18 @@ TEST(StudyTables, Table1CountsAndTable2PValuesComeFromTheRecords) {
   EXPECT_NE(md.find("| PET [s] | 2.50 (0.50) | 4.63 (0.65) | 0.100 / 0.250 |"), std::string::npos)
       << md;
   EXPECT_NE(md.find("6 runs."), std::string::npos) << md;
+}
+
+TEST(ShippedStudies, EveryStudyFileLoadsAndExpands) {
+  int files = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(TURNLAB_SOURCE_DIR) + "/assets/studies")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    const StudySpec spec = LoadStudyFile(e.path());
+    EXPECT_FALSE(ExpandStudy(spec).empty()) << e.path();
+  }
+  EXPECT_GE(files, 4);
 }
 
 }  // namespace
