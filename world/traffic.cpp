@@ -250,8 +250,8 @@ void Traffic::Decide(OncomingVehicle& v, double t, const EgoHistory& history) co
   }
 }
 
-double Traffic::Accelerate(const OncomingVehicle& v, const OncomingVehicle* leader,
-                           const EgoNow& ego, bool& braking_for_ego) const {
+Traffic::Acceleration Traffic::Accelerate(const OncomingVehicle& v, const OncomingVehicle* leader,
+                                          const EgoNow& ego) const {
   const OncomingLane& lane = intersection_.oncoming_lanes()[v.lane];
   const IdmParams& idm = params_.idm;
   double a = leader != nullptr
@@ -260,7 +260,7 @@ double Traffic::Accelerate(const OncomingVehicle& v, const OncomingVehicle* lead
                  : IdmAcceleration(v.speed, v.desired_speed, kNoLeader, 0.0, idm);
 
   // everyone brakes for a car in the lane ahead, compliant or not, without decision delay
-  braking_for_ego = false;
+  bool braking_for_ego = false;
   if (!ego.footprint.empty()) {
     const double half = v.box.width / 2.0 + 0.3;
     double x_lo = 1e300, x_hi = -1e300, s_lo = 1e300, s_hi = -1e300;
@@ -286,7 +286,7 @@ double Traffic::Accelerate(const OncomingVehicle& v, const OncomingVehicle* lead
     const double t_after = m.t_clear_ego + params_.driver.safety_time_s;
     a = std::min(a, PhysicalCooperativeAccel(d_entry, v.speed, t_after));
   }
-  return std::max(a, -idm.max_decel_mps2);
+  return {std::max(a, -idm.max_decel_mps2), braking_for_ego};
 }
 
 void Traffic::Step(double t, double dt, const EgoHistory& history, const EgoNow& ego) {
@@ -318,9 +318,9 @@ void Traffic::Step(double t, double dt, const EgoHistory& history, const EgoNow&
     for (const int idx : lane_order_[l]) {
       OncomingVehicle& v = vehicles_[idx];
       if (!v.active) continue;
-      bool braking = false;
-      accel_scratch_[idx] = Accelerate(v, leader, ego, braking);
-      v.memory.braking_for_ego = braking;
+      const Acceleration a = Accelerate(v, leader, ego);
+      accel_scratch_[idx] = a.accel;
+      v.memory.braking_for_ego = a.braking_for_ego;
       leader = &v;
     }
   }

@@ -147,8 +147,14 @@ class Traffic {
 
  private:
   void Decide(OncomingVehicle& v, double t, const EgoHistory& history) const;
-  double Accelerate(const OncomingVehicle& v, const OncomingVehicle* leader, const EgoNow& ego,
-                    bool& braking_for_ego) const;
+  // The IDM acceleration of v with its yield motion, and whether it brakes for the ego's
+  // footprint in its lane.
+  struct Acceleration {
+    double accel = 0.0;  // [m/s^2]
+    bool braking_for_ego = false;
+  };
+  Acceleration Accelerate(const OncomingVehicle& v, const OncomingVehicle* leader,
+                          const EgoNow& ego) const;
 
   const Intersection& intersection_;
   TrafficParams params_;
