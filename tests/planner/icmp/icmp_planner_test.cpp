@@ -7,44 +7,20 @@
 
 #include <cmath>
 
+#include "tests/planner/icmp/icmp_scenes.h"
 #include "world/intersection.h"
 
 namespace turnlab::planner {
 namespace {
 
-struct HoldScene {
-  vehicles::VehicleParams vehicle;
-  vehicles::ControllerParams controller;
-  world::Intersection x{world::IntersectionParams{}, vehicle.box(), vehicle.rear_overhang_m};
-  IcmpOptions options = [] {
-    IcmpOptions o;
-    o.conflict_model = ConflictModel::kNominal;
-    return o;
-  }();
-};
+using HoldScene = testing::IcmpScene;
 
 // The ego standing (or creeping at `speed`) `past` metres beyond the hold point, and one
 // vehicle in lane 0 arriving at its conflict zone in `arrival` seconds at 12 m/s.
 PlanningSnapshot AtHold(const HoldScene& s, double past, double speed, double arrival) {
-  PlanningSnapshot snap;
-  snap.t = 10.0;
-  const double s_ego = s.x.hold_s(s.options.hold_margin_m) + past;
-  const PathPoint p = s.x.nominal_path().At(s_ego);
-  snap.ego.t = snap.t;
-  snap.ego.position = p.position;
-  snap.ego.yaw = p.heading;
-  snap.ego.speed = speed;
-  const world::OncomingLane& lane = s.x.oncoming_lanes().front();
-  OncomingObservation v;
-  v.id = 7;
-  v.lane = 0;
-  v.s = lane.zone_in_s - 12.0 * arrival;
-  v.box = VehicleBox{4.7, 1.85};
-  v.state.t = snap.t;
-  v.state.position = lane.PositionAt(v.s - v.box.length / 2.0);
-  v.state.yaw = std::atan2(lane.direction.y, lane.direction.x);
-  v.state.speed = 12.0;
-  snap.vehicles.push_back(v);
+  PlanningSnapshot snap =
+      testing::EgoOnNominalPath(s, 10.0, s.x.hold_s(s.options.hold_margin_m) + past, speed);
+  snap.vehicles.push_back(testing::Arriving(s, snap.t, 7, 0, arrival));
   return snap;
 }
 

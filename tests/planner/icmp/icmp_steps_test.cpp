@@ -7,46 +7,23 @@
 #include <vector>
 
 #include "planner/icmp/icmp_planner.h"
+#include "tests/planner/icmp/icmp_scenes.h"
 #include "world/intersection.h"
 
 namespace turnlab::planner {
 namespace {
 
-struct Scene {
-  vehicles::VehicleParams vehicle;
-  vehicles::ControllerParams controller;
-  world::Intersection x{world::IntersectionParams{}, vehicle.box(), vehicle.rear_overhang_m};
-  IcmpOptions options = [] {
-    IcmpOptions o;
-    o.conflict_model = ConflictModel::kNominal;
-    return o;
-  }();
-};
+using Scene = testing::IcmpScene;
 
 // The ego `before` metres short of the hold point at `speed`, and vehicles given as (lane,
-// seconds to its conflict zone at 12 m/s).
+// seconds to its conflict zone at 12 m/s), ids 1, 2, ...
 PlanningSnapshot Approach(const Scene& s, double before, double speed,
                           const std::vector<std::pair<int, double>>& vehicles) {
-  PlanningSnapshot snap;
-  snap.t = 5.0;
-  const PathPoint p = s.x.nominal_path().At(s.x.hold_s(s.options.hold_margin_m) - before);
-  snap.ego.t = snap.t;
-  snap.ego.position = p.position;
-  snap.ego.yaw = p.heading;
-  snap.ego.speed = speed;
+  PlanningSnapshot snap =
+      testing::EgoOnNominalPath(s, 5.0, s.x.hold_s(s.options.hold_margin_m) - before, speed);
   int id = 1;
-  for (const auto& [lane_index, arrival] : vehicles) {
-    const world::OncomingLane& lane = s.x.oncoming_lanes()[lane_index];
-    OncomingObservation v;
-    v.id = id++;
-    v.lane = lane_index;
-    v.s = lane.zone_in_s - 12.0 * arrival;
-    v.box = VehicleBox{4.7, 1.85};
-    v.state.t = snap.t;
-    v.state.position = lane.PositionAt(v.s - v.box.length / 2.0);
-    v.state.yaw = std::atan2(lane.direction.y, lane.direction.x);
-    v.state.speed = 12.0;
-    snap.vehicles.push_back(v);
+  for (const auto& [lane, arrival] : vehicles) {
+    snap.vehicles.push_back(testing::Arriving(s, snap.t, id++, lane, arrival));
   }
   return snap;
 }
