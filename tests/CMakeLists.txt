@@ -46,3 +46,6 @@ if(TURNLAB_PYTHON3)
            COMMAND ${TURNLAB_PYTHON3} ${TURNLAB_ROOT}/tests/scripts/study_figures_test.py
            WORKING_DIRECTORY ${TURNLAB_ROOT})
 endif()
+
+# scripts/run-benchmarks.sh (make bench) on stand-in benchmark programs.
+add_test(NAME scripts_run_benchmarks COMMAND bash ${TURNLAB_ROOT}/tests/scripts/run_benchmarks_test.sh)
