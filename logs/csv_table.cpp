@@ -8,6 +8,10 @@
 namespace turnlab::logs {
 
 std::string ReadRunFile(const std::filesystem::path& p) {
+  std::error_code ec;
+  if (std::filesystem::exists(p, ec) && !std::filesystem::is_regular_file(p, ec)) {
+    throw RunFolderError(p.string() + ": not a regular file");  // a FIFO would never end
+  }
   std::ifstream f(p, std::ios::binary);
   if (!f) {
     throw RunFolderError(p.string() + ": cannot be read (missing: not a finished run folder?)");

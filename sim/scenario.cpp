@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/file_name.h"
+
 namespace turnlab::sim {
 
 std::vector<std::string> Scenario::Validate() const {
@@ -12,6 +14,9 @@ std::vector<std::string> Scenario::Validate() const {
   auto add = [&errors](std::string e) {
     if (std::find(errors.begin(), errors.end(), e) == errors.end()) errors.push_back(std::move(e));
   };
+  if (!IsPlainFileName(name)) {  // the run folder's default name: never outside out/
+    add("name = \"" + name + "\": expected " + std::string(kPlainFileNameRule));
+  }
   for (const auto& e : intersection.Validate()) add("intersection." + e);
   for (const auto& e : traffic.Validate(intersection.oncoming_lanes)) add("traffic." + e);
   const double ratio = simulation.planning_dt_s / simulation.physics_dt_s;

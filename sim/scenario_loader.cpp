@@ -565,6 +565,9 @@ Scenario LoadScenarioFile(const std::filesystem::path& path) {
   if (std::filesystem::is_directory(status)) {
     throw ScenarioError({{name, 0, "", "", "cannot open the scenario file: it is a directory"}});
   }
+  if (!std::filesystem::is_regular_file(status)) {  // a FIFO or a device would never end
+    throw ScenarioError({{name, 0, "", "", "cannot open the scenario file: not a regular file"}});
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in.is_open()) {
     throw ScenarioError({{name, 0, "", "", "cannot open the scenario file: not readable"}});

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/file_name.h"
 #include "common/format.h"
 #include "common/numbers.h"
 #include "common/random.h"
@@ -245,7 +246,10 @@ StudySpec LoadStudyText(std::string_view yaml, const std::string& source_name,
   spec.source = source_name;
   spec.text = std::string(yaml);
   spec.name = std::filesystem::path(source_name).stem().string();
-  if (root["name"]) ReadString(ctx, root["name"], "name", spec.name);
+  if (root["name"] && ReadString(ctx, root["name"], "name", spec.name) &&
+      !IsPlainFileName(spec.name)) {  // the study folder's default name: never outside out/
+    ctx.Fail(LineOf(root["name"]), "name", "expected " + std::string(kPlainFileNameRule));
+  }
   if (!root["scenario"]) {
     ctx.Fail(0, "scenario", "missing: expected an embedded scenario name or a scenario file");
   } else if (ReadString(ctx, root["scenario"], "scenario", spec.scenario)) {
@@ -402,8 +406,11 @@ StudySpec LoadStudyText(std::string_view yaml, const std::string& source_name,
 StudySpec LoadStudyFile(const std::filesystem::path& path) {
   const std::string name = path.string();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
+  if (!std::filesystem::exists(path, ec)) {
     throw ScenarioError({{name, 0, "", "", "cannot open the study file: no such file"}});
+  }
+  if (!std::filesystem::is_regular_file(path, ec)) {  // a FIFO or a device would never end
+    throw ScenarioError({{name, 0, "", "", "cannot open the study file: not a regular file"}});
   }
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;

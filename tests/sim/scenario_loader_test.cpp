@@ -1,6 +1,8 @@
 #include "sim/scenario_loader.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -565,6 +567,24 @@ TEST(ScenarioLoaderErrors, ASecondSignOrAStrTagIsNotANumber) {
   ExpectError("seed: +-1\n", 1, "seed", "expected an integer");
   ExpectError("duration_s: +-30\n", 1, "duration_s", "expected a number");
   ExpectError("duration_s: !!str 30\n", 1, "duration_s", "got a quoted string");
+}
+
+TEST(ScenarioLoaderErrors, ANameThatWouldWriteOutsideTheOutFolder) {
+  ExpectError("name: ../../x\n", 1, "name", "expected 1 to 120 bytes of UTF-8 without '/'");
+  ExpectError("name: /tmp/x\n", 1, "name", "expected 1 to 120 bytes");
+  ExpectError("name: \"..\"\n", 1, "name", "not '.' or '..'");
+}
+
+TEST(ScenarioLoaderErrors, AFifoIsNotAScenarioFile) {
+  const std::string fifo = ::testing::TempDir() + "/turnlab_fifo_" + std::to_string(getpid());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    LoadScenarioFile(fifo);  // must not block waiting for a writer
+    ADD_FAILURE() << "no error for a FIFO";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  std::remove(fifo.c_str());
 }
 
 TEST(ScenarioLoader, ClosedChoicesAreReadOnceIntoEnums) {

@@ -226,6 +226,18 @@ TEST(StudyTables, Table1CountsAndTable2PValuesComeFromTheRecords) {
   EXPECT_NE(md.find("6 runs."), std::string::npos) << md;
 }
 
+TEST(StudyFile, ANameThatWouldWriteOutsideTheOutFolderIsRejected) {
+  for (const char* name : {"../../x", "/tmp/x", ".."}) {
+    try {
+      Load(std::string("name: \"") + name + "\"\nscenario: default\nplanners: [gap]\n");
+      ADD_FAILURE() << "no error for name " << name;
+    } catch (const sim::ScenarioError& e) {
+      EXPECT_EQ(e.field(), "name") << e.what();
+      EXPECT_EQ(e.line(), 1) << e.what();
+    }
+  }
+}
+
 TEST(ShippedStudies, EveryStudyFileLoadsAndExpands) {
   int files = 0;
   for (const auto& e :
