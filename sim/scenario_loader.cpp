@@ -16,6 +16,7 @@
 
 #include "common/format.h"
 #include "common/numbers.h"
+#include "common/yaml_text.h"
 
 namespace turnlab::sim {
 
@@ -492,26 +493,24 @@ namespace {
 // Parses `yaml` (one map of scenario fields) and reads the keys present onto `scenario`, then
 // checks the cross-field rules; throws ScenarioError with every problem found.
 void ReadScenarioText(Scenario& scenario, std::string_view yaml, LoadContext& ctx) {
-  // parse
-  std::vector<YAML::Node> docs;
+  // parse one document (not LoadAll, which never returns on some invalid input)
+  if (const int second = SecondDocumentLine(yaml); second > 0) {
+    ctx.Fail(second, "", "", "expected one YAML document, found a second one");
+    Throw(std::move(ctx.diagnostics));
+  }
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(std::string(yaml));
+    root = YAML::Load(std::string(yaml));
   } catch (const YAML::Exception& e) {
     ctx.Fail(LineOf(e.mark), "", "", "invalid YAML: " + e.msg);
     Throw(std::move(ctx.diagnostics));
   }
-  if (docs.empty() || (docs.size() == 1 && docs[0].IsNull())) {
+  if (!root.IsDefined() || root.IsNull()) {
     ctx.Fail(1, "", "",
              "the scenario is empty; expected a map of scenario fields (see "
              "docs/scenario-format.md)");
     Throw(std::move(ctx.diagnostics));
   }
-  if (docs.size() > 1) {
-    ctx.Fail(LineOf(docs[1].Mark()), "", "",
-             "expected one YAML document, found " + std::to_string(docs.size()));
-    Throw(std::move(ctx.diagnostics));
-  }
-  const YAML::Node& root = docs[0];
   if (!root.IsMap()) {
     ctx.Fail(
         LineOf(root.Mark()), "", "",

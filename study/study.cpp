@@ -16,6 +16,7 @@
 #include "common/format.h"
 #include "common/numbers.h"
 #include "common/random.h"
+#include "common/yaml_text.h"
 #include "eval/metrics.h"
 #include "eval/tracking.h"
 #include "sim/embedded_scenarios.h"
@@ -227,6 +228,10 @@ std::string_view FlowGroup(double flow_rate_vph) {
 StudySpec LoadStudyText(std::string_view yaml, const std::string& source_name,
                         const std::filesystem::path& base_dir) {
   StudyContext ctx{source_name, {}};
+  if (const int second = SecondDocumentLine(yaml); second > 0) {  // LoadAll may never return
+    ctx.Fail(second, "", "expected one YAML document, found a second one");
+    ctx.ThrowIfAny();
+  }
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml));

@@ -544,7 +544,7 @@ TEST(ScenarioLoaderErrors, EmptyDocument) {
 
 TEST(ScenarioLoaderErrors, TopLevelMustBeAMap) {
   ExpectError("- 1\n- 2\n", 1, "", "expected a map of scenario fields at the top level");
-  ExpectError("seed: 1\n---\nseed: 2\n", 3, "", "expected one YAML document, found 2");
+  ExpectError("seed: 1\n---\nseed: 2\n", 3, "", "expected one YAML document, found a second one");
 }
 
 TEST(ScenarioLoaderErrors, SectionMustBeAMap) {
@@ -585,6 +585,12 @@ TEST(ScenarioLoaderErrors, AFifoIsNotAScenarioFile) {
     EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
   }
   std::remove(fifo.c_str());
+}
+
+TEST(ScenarioLoaderErrors, AFileHoldingOnlyACommaIsRejectedNotParsedForever) {
+  // yaml-cpp 0.7's LoadAll never returns on ",": the loader reads one document with Load
+  ExpectError(",", 1, "", "the scenario is empty");
+  ExpectError("seed: 1\n,\n", 2, "", "invalid YAML");
 }
 
 TEST(ScenarioLoader, ClosedChoicesAreReadOnceIntoEnums) {

@@ -238,6 +238,18 @@ TEST(StudyFile, ANameThatWouldWriteOutsideTheOutFolderIsRejected) {
   }
 }
 
+TEST(StudyFile, ASecondDocumentOrALoneCommaIsRejected) {
+  for (const char* text : {"scenario: default\nplanners: [gap]\n---\nseed: 3\n", ","}) {
+    EXPECT_THROW(Load(text), sim::ScenarioError) << text;
+  }
+  try {
+    Load("scenario: default\nplanners: [gap]\n---\nseed: 3\n");
+  } catch (const sim::ScenarioError& e) {
+    EXPECT_EQ(e.line(), 4) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a second one"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ShippedStudies, EveryStudyFileLoadsAndExpands) {
   int files = 0;
   for (const auto& e :
