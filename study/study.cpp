@@ -41,6 +41,8 @@ using sim::ScenarioError;
 
 namespace {
 
+constexpr std::size_t kMaxCellName = 64;  // [bytes] of a cell name (run ids are file names)
+
 using Json = nlohmann::ordered_json;
 
 int LineOf(const YAML::Node& n) {
@@ -325,7 +327,11 @@ StudySpec LoadStudyText(std::string_view yaml, const std::string& source_name,
           const bool safe = std::all_of(cell.name.begin(), cell.name.end(), [](char ch) {
             return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
           });
-          if (!safe) ctx.Fail(LineOf(c["name"]), f + ".name", "expected letters, digits or _");
+          // run ids (CELL-pP-KKK-PLANNER) are file names: a bounded cell name keeps them unique
+          if (!safe || cell.name.size() > kMaxCellName) {
+            ctx.Fail(LineOf(c["name"]), f + ".name",
+                     "expected 1 to " + std::to_string(kMaxCellName) + " letters, digits or _");
+          }
           for (const auto& other : spec.cells) {
             if (other.name == cell.name) {
               ctx.Fail(LineOf(c["name"]), f + ".name", "cell " + cell.name + " is listed twice");
@@ -497,14 +503,10 @@ std::vector<StudyRun> ExpandStudy(const StudySpec& spec) {
           run.scenario = k;
           run.point = static_cast<int>(p);
           run.planner = planner;
-          char id[160];
-          if (points > 1) {
-            std::snprintf(id, sizeof(id), "%s-p%zu-%03d-%s", cell.name.c_str(), p, k,
-                          planner.c_str());
-          } else {
-            std::snprintf(id, sizeof(id), "%s-%03d-%s", cell.name.c_str(), k, planner.c_str());
-          }
-          run.id = id;
+          char scenario_no[16];
+          std::snprintf(scenario_no, sizeof(scenario_no), "%03d", k);
+          run.id = cell.name + (points > 1 ? "-p" + std::to_string(p) : std::string()) + "-" +
+                   scenario_no + "-" + planner;
           run.resolved = resolved;
           run.resolved.planner.name = planner;
           run.swept = swept;

@@ -250,6 +250,25 @@ TEST(StudyFile, ASecondDocumentOrALoneCommaIsRejected) {
   }
 }
 
+TEST(StudyFile, LongCellNamesAreRefusedSoRunIdsCannotCollide) {
+  const std::string a(65, 'a');
+  try {
+    Load("scenario: default\nplanners: [gap]\ncells:\n  - name: " + a + "\n");
+    ADD_FAILURE() << "no error for a 65-character cell name";
+  } catch (const sim::ScenarioError& e) {
+    EXPECT_EQ(e.field(), "cells[0].name") << e.what();
+    EXPECT_NE(std::string(e.what()).find("1 to 64"), std::string::npos) << e.what();
+  }
+  // two 64-character names that differ in their last character give distinct run ids
+  const std::string x(63, 'x');
+  const StudySpec spec =
+      Load("scenario: default\nplanners: [gap]\nscenarios: 2\ncells:\n  - name: " + x +
+           "1\n  - name: " + x + "2\n");
+  std::set<std::string> ids;
+  for (const StudyRun& r : ExpandStudy(spec)) ids.insert(r.id);
+  EXPECT_EQ(ids.size(), 4u);
+}
+
 TEST(ShippedStudies, EveryStudyFileLoadsAndExpands) {
   int files = 0;
   for (const auto& e :
