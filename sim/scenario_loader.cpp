@@ -34,11 +34,17 @@ std::string ScenarioDiagnostic::ToString() const {
 
 namespace {
 
+// The first kShownDiagnostics problems, one per line, then how many more there are: a file with
+// thousands of bad keys gets a message of bounded length (diagnostics() keeps them all).
+constexpr std::size_t kShownDiagnostics = 50;
 std::string JoinDiagnostics(const std::vector<ScenarioDiagnostic>& d) {
   std::string s;
-  for (std::size_t i = 0; i < d.size(); ++i) {
+  for (std::size_t i = 0; i < d.size() && i < kShownDiagnostics; ++i) {
     if (i > 0) s += "\n";
     s += d[i].ToString();
+  }
+  if (d.size() > kShownDiagnostics) {
+    s += "\n(and " + std::to_string(d.size() - kShownDiagnostics) + " more problems)";
   }
   return s;
 }
@@ -184,13 +190,11 @@ class YamlReader {
         e.used = true;
       } else {
         e.name = e.key.Scalar();
-        for (const auto& other : entries_) {
-          if (other.name == e.name) {
-            ctx_.Fail(e.line, prefix_ + e.name, "",
-                      "duplicate key (first given on line " + std::to_string(other.line) + ")");
-            e.used = true;
-            break;
-          }
+        // a hash of the keys seen, not a scan of them: 100 000 keys take linear time
+        if (const auto [first, fresh] = first_line_.emplace(e.name, e.line); !fresh) {
+          ctx_.Fail(e.line, prefix_ + e.name, "",
+                    "duplicate key (first given on line " + std::to_string(first->second) + ")");
+          e.used = true;
         }
       }
       entries_.push_back(std::move(e));
@@ -377,6 +381,7 @@ class YamlReader {
   LoadContext& ctx_;
   std::string prefix_;
   std::vector<Entry> entries_;
+  std::unordered_map<std::string, int> first_line_;  // key -> line of its first occurrence
   std::vector<std::string> known_;
 };
 
@@ -440,20 +445,31 @@ std::vector<std::string> ExplicitVehicleRules(const Scenario& s) {
                        ": expected at most intersection.approach_length_m (" +
                        FormatG(s.intersection.approach_length_m, 10) + ")");
     }
-    for (std::size_t j = 0; j < i; ++j) {
-      if (v[j].lane != v[i].lane) continue;
-      // front bumpers at distances d before the stop line; bodies extend `length` behind them
-      const bool i_ahead = v[i].distance_to_stop_line_m < v[j].distance_to_stop_line_m;
-      const auto& front = i_ahead ? v[i] : v[j];
-      const auto& back = i_ahead ? v[j] : v[i];
-      if (back.distance_to_stop_line_m - front.distance_to_stop_line_m < front.length_m) {
-        errors.push_back(prefix +
-                         "distance_to_stop_line_m = " + FormatG(v[i].distance_to_stop_line_m, 10) +
-                         ": overlaps traffic.vehicles[" + std::to_string(j) + "] in lane " +
-                         std::to_string(v[i].lane) +
-                         "; expected the vehicles of a lane at least a vehicle length apart");
-      }
+  }
+  // overlaps: each lane's vehicles sorted by distance, so only neighbours need comparing (n log
+  // n for thousands of listed vehicles); each overlap is reported at the later-listed vehicle
+  std::vector<std::size_t> order(v.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (v[a].lane != v[b].lane) return v[a].lane < v[b].lane;
+    return v[a].distance_to_stop_line_m < v[b].distance_to_stop_line_m;
+  });
+  std::vector<std::pair<std::size_t, std::size_t>> overlaps;  // (later listed, earlier listed)
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const auto& front = v[order[k - 1]];
+    const auto& back = v[order[k]];
+    // front bumpers at distances d before the stop line; bodies extend `length` behind them
+    if (front.lane == back.lane &&
+        back.distance_to_stop_line_m - front.distance_to_stop_line_m < front.length_m) {
+      overlaps.emplace_back(std::max(order[k - 1], order[k]), std::min(order[k - 1], order[k]));
     }
+  }
+  std::sort(overlaps.begin(), overlaps.end());
+  for (const auto& [i, j] : overlaps) {
+    errors.push_back("traffic.vehicles[" + std::to_string(i) + "].distance_to_stop_line_m = " +
+                     FormatG(v[i].distance_to_stop_line_m, 10) + ": overlaps traffic.vehicles[" +
+                     std::to_string(j) + "] in lane " + std::to_string(v[i].lane) +
+                     "; expected the vehicles of a lane at least a vehicle length apart");
   }
   return errors;
 }

@@ -593,6 +593,32 @@ TEST(ScenarioLoaderErrors, AFileHoldingOnlyACommaIsRejectedNotParsedForever) {
   ExpectError("seed: 1\n,\n", 2, "", "invalid YAML");
 }
 
+TEST(ScenarioLoaderErrors, ThousandsOfProblemsGiveABoundedMessage) {
+  // 3 000 listed vehicles at one spot: checked in n log n, reported once per overlap, and the
+  // message shows the first 50 problems and counts the rest
+  std::string many = "traffic:\n  flow_rate_vph: 0\n  vehicles:\n";
+  for (int i = 0; i < 3000; ++i) many += "    - {lane: 0, distance_to_stop_line_m: 50}\n";
+  try {
+    LoadScenarioText(many, "many.yaml");
+    ADD_FAILURE() << "no error for overlapping vehicles";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.diagnostics().size(), 2999u);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("(and 2949 more problems)"), std::string::npos) << what.substr(0, 300);
+    EXPECT_LT(what.size(), 20000u);
+  }
+  // 100 000 unknown keys: a linear duplicate check, and again a bounded message
+  std::string keys;
+  for (int i = 0; i < 100000; ++i) keys += "k" + std::to_string(i) + ": 1\n";
+  try {
+    LoadScenarioText(keys, "keys.yaml");
+    ADD_FAILURE() << "no error for unknown keys";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.diagnostics().size(), 100000u);
+    EXPECT_NE(std::string(e.what()).find("(and 99950 more problems)"), std::string::npos);
+  }
+}
+
 TEST(ScenarioLoader, ClosedChoicesAreReadOnceIntoEnums) {
   const Scenario s = LoadScenarioText(
       "planner:\n  icmp:\n    conflict_model: nominal\n    drivability:\n      model: bullet\n",
