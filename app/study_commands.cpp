@@ -26,6 +26,7 @@
 #include "app/cli.h"
 #include "app/render_flags.h"
 #include "common/atomic_file.h"
+#include "common/embedded_file.h"
 #include "logs/outputs.h"
 #include "planner/icmp/icmp_planner.h"
 #include "sim/simulation.h"
@@ -271,18 +272,12 @@ std::vector<study::RunRecord> ReadRecords(const fs::path& dir) {
 }
 
 // The figures scripts of scripts/, compiled in: {"study_figures", R"turnlab_embed(...)..."}, ...
-struct EmbeddedScript {
-  std::string_view name;
-  std::string_view text;
-};
-constexpr EmbeddedScript kScripts[] = {
+constexpr EmbeddedFile kScripts[] = {
 #include "app/embedded_scripts_data.inc"
 };
 
 std::string_view ScriptText(std::string_view name) {
-  for (const auto& s : kScripts) {
-    if (s.name == name) return s.text;
-  }
+  if (const auto text = FindEmbedded(kScripts, name)) return *text;
   throw std::logic_error("no embedded script " + std::string(name));
 }
 

@@ -3,18 +3,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/embedded_file.h"
 #include "sim/scenario_loader.h"
 
 namespace turnlab::sim {
 namespace {
 
-struct EmbeddedEntry {
-  std::string_view name;
-  std::string_view text;
-};
-
-// {"default", R"turnlab_yaml(...)turnlab_yaml"}, ... in file-name order
-constexpr EmbeddedEntry kEmbedded[] = {
+// {"default", R"turnlab_embed(...)turnlab_embed"}, ... in file-name order
+constexpr EmbeddedFile kEmbedded[] = {
 #include "sim/embedded_scenarios_data.inc"
 };
 
@@ -27,9 +23,7 @@ std::vector<std::string_view> EmbeddedScenarioNames() {
 }
 
 std::string_view EmbeddedScenario(std::string_view name) {
-  for (const auto& e : kEmbedded) {
-    if (e.name == name) return e.text;
-  }
+  if (const auto text = FindEmbedded(kEmbedded, name)) return *text;
   std::string known;
   for (const auto& e : kEmbedded) known += (known.empty() ? "" : ", ") + std::string(e.name);
   throw std::out_of_range("no embedded scenario \"" + std::string(name) + "\"; expected one of " +

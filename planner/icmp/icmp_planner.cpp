@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "common/angles.h"
+#include "common/embedded_file.h"
 #include "common/format.h"
 #include "planner/cooperation.h"
 #include "planner/icmp/conflict_features.h"
@@ -1216,21 +1217,14 @@ struct IcmpPlanner::Impl {
 
 namespace {
 
-struct EmbeddedModel {
-  std::string_view name;
-  std::string_view text;
-};
-
 // {"leading", R"turnlab_embed(...)turnlab_embed"}, {"following", ...}: assets/models/*.yaml
-constexpr EmbeddedModel kEmbeddedModels[] = {
+constexpr EmbeddedFile kEmbeddedModels[] = {
 #include "planner/icmp/embedded_models_data.inc"
 };
 
 GaussianMixture EmbeddedModelNamed(std::string_view name) {
-  for (const auto& m : kEmbeddedModels) {
-    if (m.name == name) {
-      return ParseGmmYaml(std::string(m.text), "<embedded>/models/" + std::string(name) + ".yaml");
-    }
+  if (const auto text = FindEmbedded(kEmbeddedModels, name)) {
+    return ParseGmmYaml(std::string(*text), "<embedded>/models/" + std::string(name) + ".yaml");
   }
   throw std::logic_error("no embedded conflict-point model " + std::string(name));
 }
