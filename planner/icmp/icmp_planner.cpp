@@ -15,6 +15,7 @@
 #include "common/embedded_file.h"
 #include "common/format.h"
 #include "planner/cooperation.h"
+#include "planner/icmp/comfort_profile.h"
 #include "planner/icmp/conflict_features.h"
 #include "planner/prediction.h"
 #include "planner/station_tracker.h"
@@ -365,7 +366,8 @@ struct IcmpPlanner::Impl {
 
   struct SolvedProfile {
     std::size_t k;  // into CandidateWork::options
-    SpeedResult r;
+    SpeedResult r;  // the quintic to P_c; for a whole motion only t_e, v_end, jerk and cost
+    std::optional<SpeedPlan> to_d;  // the comfortable profile as the whole motion to D
   };
 
   // What the steps of one candidate share.
@@ -664,9 +666,12 @@ struct IcmpPlanner::Impl {
         if (!w.first.rejected()) w.first = o.rejection;
         continue;
       }
+      if (opt.speed_to_d == SpeedToD::kComfort) {
+        if (auto whole = ComfortToD(k, o, w.norm)) w.solved.push_back(std::move(*whole));
+      }
       SpeedResult r = SolveSpeed(o.problem, w.norm, opt.speed);
       if (r.status == SpeedStatus::kOk) {
-        w.solved.push_back({k, std::move(r)});
+        w.solved.push_back({k, std::move(r), std::nullopt});
       } else if (!w.first.rejected()) {
         w.first = {PlanStep::kSpeed,
                    RejectReason::kSpeedFailed,
@@ -681,18 +686,45 @@ struct IcmpPlanner::Impl {
               [](const SolvedProfile& a, const SolvedProfile& b) { return a.r.cost < b.r.cost; });
   }
 
+  // The comfortable profile along the whole path as one more candidate profile: kept when it
+  // passes P_c inside the window [T_lo, T_hi] at v_c,min or faster, costed by eq. 16.a on its
+  // motion up to P_c like the quintics.
+  std::optional<SolvedProfile> ComfortToD(std::size_t k, const PointOption& o,
+                                          const SpeedNormalisation& norm) const {
+    const SpeedProblem& p = o.problem;
+    const Path& path = o.path->path;
+    SpeedPlanResult plan =
+        PlanComfortProfile(p.v0, p.a0, path.length(), Curvature(path, 0.0, path.length()),
+                           FreeSpeed(), opt.speed.limits);
+    if (plan.status != SpeedStatus::kOk) return std::nullopt;
+    const double t_e = TimeAtStation(plan.plan, p.length);
+    if (!(t_e >= p.t_lo && t_e <= p.t_hi)) return std::nullopt;
+    SolvedProfile s{k, {}, std::move(plan.plan)};
+    s.r.status = SpeedStatus::kOk;
+    s.r.t_e = t_e;
+    s.r.v_end = s.to_d->At(t_e).v;
+    if (s.r.v_end < p.v_end_min) return std::nullopt;
+    s.r.jerk_integral = JerkIntegralUntil(*s.to_d, t_e);
+    s.r.cost = SpeedCost(s.r.jerk_integral, t_e, norm, opt.speed.alpha);
+    return s;
+  }
+
+  double FreeSpeed() const { return std::min(opt.max_speed_mps, opt.speed.limits.v_max); }
+
   // One profile through the checks: arrival repaired for obstacles (later) and later vehicles
   // (earlier), the exit profile to D, then order, drivability and TTC on the whole plan. True
   // when it passes (`out` is the plan); else the first rejection is kept in `w`.
   bool CheckProfile(const Cycle& c, CandidateWork& w, SolvedProfile& s, Attempt& out) const {
     PointOption& o = w.options[s.k];
-    RepairArrival(c, w, o, s.r);
-    std::optional<Trajectory> traj = WithExit(c, o, s.r, w.first);
+    if (!s.to_d) RepairArrival(c, w, o, s.r);
+    std::optional<Trajectory> traj = s.to_d ? Sampled(c, o, *s.to_d) : WithExit(c, o, s.r, w.first);
     if (!traj) return false;
     Rejection why;
     if (!w.frame.clearing) why = CheckOrder(c.snap, w.pred, *traj, *o.lanes, w.frame, c.cleared);
     if (!why.rejected()) why = CheckDrivable(*traj);
-    if (!why.rejected() && !w.frame.clearing) why = CheckTtc(c.snap, w.pred, *traj);
+    // clearing, the quintic goes without the TTC check (it must leave the lane); the whole
+    // comfortable motion, faster, only with it
+    if (!why.rejected() && (!w.frame.clearing || s.to_d)) why = CheckTtc(c.snap, w.pred, *traj);
     if (why.rejected()) {
       if (!w.first.rejected()) w.first = why;
       return false;
@@ -749,9 +781,12 @@ struct IcmpPlanner::Impl {
     SpeedPlan plan;
     plan.Append(r.profile);
     const double exit_len = x.exit_line_s() > 0 ? o.path->path.length() - lp : 0.0;
-    const SpeedPlanResult exit =
-        PlanExitSpeed(r.v_end, exit_len, opt.exit_speed_mps,
-                      Curvature(o.path->path, lp, o.path->path.length()), opt.speed.limits);
+    const CurvatureTable exit_curvature = Curvature(o.path->path, lp, o.path->path.length());
+    const SpeedPlanResult exit = opt.speed_to_d == SpeedToD::kComfort
+                                     ? PlanComfortProfile(r.v_end, 0.0, exit_len, exit_curvature,
+                                                          FreeSpeed(), opt.speed.limits)
+                                     : PlanExitSpeed(r.v_end, exit_len, opt.exit_speed_mps,
+                                                     exit_curvature, opt.speed.limits);
     if (exit.status != SpeedStatus::kOk) {
       if (!first.rejected()) {
         first = {PlanStep::kExitSpeed, RejectReason::kExitSpeedFailed, 0, -1, kNaN, kNaN,
@@ -760,6 +795,11 @@ struct IcmpPlanner::Impl {
       return std::nullopt;
     }
     for (const Quintic& q : exit.plan.pieces) plan.Append(q);
+    return Sampled(c, o, plan);
+  }
+
+  // `plan` sampled along the point's path, up to 1 m before the path's end.
+  Trajectory Sampled(const Cycle& c, const PointOption& o, const SpeedPlan& plan) const {
     Trajectory traj = SampleTrajectory(plan, o.path->path, c.snap.t, kPlanDt, 1.0);
     while (traj.points.size() > 2 && traj.points.back().s > o.path->path.length() - 1.0) {
       traj.points.pop_back();

@@ -36,6 +36,11 @@ enum class ConflictModel { kGmm, kNominal };
 /// a ray toward D (the earlier reading: a hook that made lane-0 points unreachable).
 enum class PathTangent { kTurn, kTowardD };
 
+/// The speed profile after P_c (step 6): a smoothstep ramp to exit_speed_mps (the earlier
+/// reading), or the comfortable profile to D under the curvature speed limit, accelerating out
+/// to max_speed_mps, which also joins the candidate profiles as a whole motion to D.
+enum class SpeedToD { kRamp, kComfort };
+
 struct IcmpOptions {
   // cooperation criteria (§3.3, §4.2)
   double threshold_h_mps2 = -0.15;         // H [m/s^2]
@@ -47,6 +52,7 @@ struct IcmpOptions {
   ConflictModel conflict_model = ConflictModel::kGmm;
   // the earlier reading stays the default until the turn's tangent is safe (docs/results.md)
   PathTangent path_tangent = PathTangent::kTowardD;
+  SpeedToD speed_to_d = SpeedToD::kRamp;
   std::string models;       // folder of leading.yaml and following.yaml; empty: the shipped models
   int conflict_points = 8;  // K per candidate (mean, quantiles, last P_c)
   double crossing_band_m = 4.0;  // P_c within this of the nominal crossing along the lane
@@ -57,8 +63,8 @@ struct IcmpOptions {
   double ttc_inflate_m = 0.2;     // box inflation [m]
   double t_max_s = 15.0;          // T_max: longest T_e [s]
   double v_c_min_mps = 2.0;       // never crawl through a lane [m/s]
-  double max_speed_mps = 12.0;    // speed bound of the plan [m/s]
-  double exit_speed_mps = 8.0;    // speed reached after P_c [m/s]
+  double max_speed_mps = 12.0;    // free speed of the comfortable profile to D [m/s]
+  double exit_speed_mps = 8.0;    // speed the ramp after P_c reaches (speed_to_d: ramp) [m/s]
   double hold_margin_m = 0.5;     // hold short of the first conflict zone by [m]
   double min_lead_m = 4.0;        // P_c at least this far ahead of the ego [m]
   double exit_join_m = 10.0;      // the path joins the exit lane this far past the exit line [m]
@@ -119,6 +125,14 @@ struct IcmpOptions {
                           Range::Any(),
                           {"turn", "toward_d"}},
                 path_tangent);
+    VisitChoice(v,
+                FieldInfo{"speed_to_d",
+                          "",
+                          "after P_c: a ramp to exit_speed_mps, or the comfortable profile to D "
+                          "up to max_speed_mps (also tried as a whole motion to D)",
+                          Range::Any(),
+                          {"ramp", "comfort"}},
+                speed_to_d);
     v(FieldInfo{"models", "",
                 "folder with the conflict-point models leading.yaml and following.yaml (turnlab "
                 "gmm fit), relative to the scenario file; empty: the shipped models"},
@@ -138,9 +152,10 @@ struct IcmpOptions {
     v(FieldInfo{"t_max_s", "s", "longest time to the conflict point", Range::Positive()}, t_max_s);
     v(FieldInfo{"v_c_min_mps", "m/s", "least speed at the conflict point", Range::Positive()},
       v_c_min_mps);
-    v(FieldInfo{"max_speed_mps", "m/s", "speed bound of the plan", Range::Positive()},
+    v(FieldInfo{"max_speed_mps", "m/s", "free speed of the comfortable profile to D",
+                Range::Positive()},
       max_speed_mps);
-    v(FieldInfo{"exit_speed_mps", "m/s", "speed reached after the conflict point",
+    v(FieldInfo{"exit_speed_mps", "m/s", "speed the ramp after the conflict point reaches",
                 Range::Positive()},
       exit_speed_mps);
     v(FieldInfo{"hold_margin_m", "m", "hold short of the first conflict zone by",

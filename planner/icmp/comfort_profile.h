@@ -1,0 +1,34 @@
+// The fastest comfortable speed profile along a path (docs/design.md, ICMP step 6, "speed to
+// D"): from (v_0, a_0) over `length` metres, constant-jerk pieces (speed and acceleration
+// continuous) that track the speed envelope
+//   v_env(s) = min over s' >= s of sqrt(v_lim(s')^2 + 2 b (s' - s)),
+//   v_lim(s) = min(v_free, sqrt(f_lat a_lat,max / kappa(s))),
+// so the car brakes late for a curve, at b = f_brake |a_min|, and accelerates out to the free
+// speed. Each 0.1 s piece asks for a_des = clamp((v_env(s + v t_look) - v) / t_resp, ...) and
+// moves the acceleration toward it within the jerk bounds; t_look covers the time the jerk limit
+// needs to turn the acceleration round. The profile is re-checked: speed, acceleration and the
+// lateral bound v^2 |kappa| <= a_lat,max on a 0.05 s grid.
+//
+// The ICMP uses it for the motion after P_c (the exit, from the quintic's end speed with
+// s''(T_e) = 0) and, as one more candidate profile in cost order, for the whole motion to D.
+#pragma once
+
+#include "planner/icmp/quintic_speed.h"
+
+namespace turnlab::planner {
+
+/// The fastest comfortable plan from (v0, a0) over `length` [m] along `curvature` (s from the
+/// start, |kappa| [1/m]) up to `v_free` [m/s] within `limits`. kOk with the plan, or
+/// kInfeasible (the failing bound in `check`, e.g. a curve too close to brake for).
+SpeedPlanResult PlanComfortProfile(double v0, double a0, double length,
+                                   const CurvatureTable& curvature, double v_free,
+                                   const SpeedLimits& limits);
+
+/// The first time [s] at which `plan` reaches station s (the plan's duration plus the cruise
+/// beyond it when s lies past its end; infinity if it never does).
+double TimeAtStation(const SpeedPlan& plan, double s);
+
+/// int s'''^2 dt of `plan` over [0, t_end] (constant-jerk or quintic pieces alike).
+double JerkIntegralUntil(const SpeedPlan& plan, double t_end);
+
+}  // namespace turnlab::planner
