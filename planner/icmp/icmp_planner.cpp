@@ -693,11 +693,18 @@ struct IcmpPlanner::Impl {
                                           const SpeedNormalisation& norm) const {
     const SpeedProblem& p = o.problem;
     const Path& path = o.path->path;
+    // standing, the motion sets off from rest (and may wait before it does, below)
+    const bool standing = Standing(p);
     SpeedPlanResult plan =
-        PlanComfortProfile(p.v0, p.a0, path.length(), Curvature(path, 0.0, path.length()),
-                           FreeSpeed(), opt.speed.limits);
+        PlanComfortProfile(standing ? 0.0 : p.v0, standing ? 0.0 : p.a0, path.length(),
+                           Curvature(path, 0.0, path.length()), FreeSpeed(), opt.speed.limits);
     if (plan.status != SpeedStatus::kOk) return std::nullopt;
-    const double t_e = TimeAtStation(plan.plan, p.length);
+    double t_e = TimeAtStation(plan.plan, p.length);
+    // rather than a quintic that crawls to a late T_e
+    if (t_e < p.t_lo && standing) {
+      plan.plan = Delayed(plan.plan, p.t_lo - t_e);
+      t_e = p.t_lo;
+    }
     if (!(t_e >= p.t_lo && t_e <= p.t_hi)) return std::nullopt;
     SolvedProfile s{k, {}, std::move(plan.plan)};
     s.r.status = SpeedStatus::kOk;
@@ -709,6 +716,29 @@ struct IcmpPlanner::Impl {
     return s;
   }
 
+  // The ego stands (a comfortable profile may then start later).
+  static bool Standing(const SpeedProblem& p) { return p.v0 < 0.05 && std::abs(p.a0) < 0.3; }
+
+  // `plan` after `delay` seconds standing at its start.
+  static SpeedPlan Delayed(const SpeedPlan& plan, double delay) {
+    SpeedPlan d;
+    Quintic stand;
+    stand.duration = delay;
+    d.Append(stand);
+    for (const Quintic& q : plan.pieces) d.Append(q);
+    return d;
+  }
+
+  // A comfortable motion from standstill that failed on an obstacle still in its lane or on
+  // TTC: how much later it should set off (0: no repair), within the window.
+  double RepairDelay(const SpeedProblem& p, const SolvedProfile& s, const Rejection& why) const {
+    if (!s.to_d || !Standing(p)) return 0.0;
+    double delay = 0.0;
+    if (why.reason == RejectReason::kPetToObstacle) delay = why.b + opt.t_pet_min_s - why.a + 0.1;
+    if (why.reason == RejectReason::kTtcBelowMin) delay = 0.5;
+    return s.r.t_e + delay <= p.t_hi ? std::max(delay, 0.0) : 0.0;
+  }
+
   double FreeSpeed() const { return std::min(opt.max_speed_mps, opt.speed.limits.v_max); }
 
   // One profile through the checks: arrival repaired for obstacles (later) and later vehicles
@@ -717,17 +747,29 @@ struct IcmpPlanner::Impl {
   bool CheckProfile(const Cycle& c, CandidateWork& w, SolvedProfile& s, Attempt& out) const {
     PointOption& o = w.options[s.k];
     if (!s.to_d) RepairArrival(c, w, o, s.r);
-    std::optional<Trajectory> traj = s.to_d ? Sampled(c, o, *s.to_d) : WithExit(c, o, s.r, w.first);
-    if (!traj) return false;
-    Rejection why;
-    if (!w.frame.clearing) why = CheckOrder(c.snap, w.pred, *traj, *o.lanes, w.frame, c.cleared);
-    if (!why.rejected()) why = CheckDrivable(*traj);
-    // clearing, the quintic goes without the TTC check (it must leave the lane); the whole
-    // comfortable motion, faster, only with it
-    if (!why.rejected() && (!w.frame.clearing || s.to_d)) why = CheckTtc(c.snap, w.pred, *traj);
-    if (why.rejected()) {
-      if (!w.first.rejected()) w.first = why;
-      return false;
+    std::optional<Trajectory> traj;
+    for (int repair = 0;; ++repair) {
+      traj = s.to_d ? Sampled(c, o, *s.to_d) : WithExit(c, o, s.r, w.first);
+      if (!traj) return false;
+      Rejection why;
+      if (!w.frame.clearing) {
+        why = CheckOrder(c.snap, w.pred, *traj, *o.lanes, w.frame, c.cleared);
+      }
+      if (!why.rejected()) why = CheckDrivable(*traj);
+      // clearing, the quintic goes without the TTC check (it must leave the lane); the whole
+      // comfortable motion, faster, only with it
+      if (!why.rejected() && (!w.frame.clearing || s.to_d)) {
+        why = CheckTtc(c.snap, w.pred, *traj);
+      }
+      if (!why.rejected()) break;
+      const double delay = repair < 3 ? RepairDelay(o.problem, s, why) : 0.0;
+      if (delay <= 0.0) {
+        if (!w.first.rejected()) w.first = why;
+        return false;
+      }
+      *s.to_d = Delayed(*s.to_d, delay);
+      s.r.t_e += delay;
+      s.r.cost = SpeedCost(s.r.jerk_integral, s.r.t_e, w.norm, opt.speed.alpha);
     }
     const int j = w.frame.j;
     out.feasible = true;
