@@ -1026,22 +1026,64 @@ struct IcmpPlanner::Impl {
       hard.jerk_max = 20.0;
       stop = PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), std::max(dist, to_zone),
                                  curv, hard);
+      if (stop.status != SpeedStatus::kOk && opt.clearing == Clearing::kChecked) {
+        // not within the zone's edge either: the shortest smooth stop at 3/4 of the car's
+        // deceleration (a quintic from v_0 to rest peaks at 1.875 v_0 / T over 0.5 v_0 T, so it
+        // needs 0.9375 v_0^2 / a); it may end in the first lane, which beats crossing it
+        // unchecked. The emergency stays reported (StopPlan::feasible false).
+        const double d_min =
+            0.9375 * v0 * v0 / (0.75 * vehicle.max_decel_mps2) + 0.05 + std::max(a0, 0.0) * 0.2;
+        for (const double f : {1.0, 1.5, 2.0, 3.0}) {
+          const double d = std::max({dist, to_zone, f * d_min});
+          const SpeedPlanResult shortest =
+              PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), d,
+                                  CurvatureTable::FromPath(path, s_ego, s_ego + d + 1.0), hard);
+          if (shortest.status == SpeedStatus::kOk) {
+            return {Rebased(shortest.plan, path, s_ego, snap.t), false};
+          }
+        }
+      }
     }
     if (stop.status != SpeedStatus::kOk && snap.ego.speed < 0.1) {
       // a car that practically stands, short of the lanes, can always stay where it is
       // (the quintic stop cannot start from a creep with a positive a_0 within millimetres)
       return {Stand(snap.t, path, s_ego), true};
     }
-    // re-base the plan's stations onto the path (the plan starts at station 0)
-    Trajectory traj = SampleTrajectory(stop.plan, path, snap.t, kPlanDt, 3.0);
+    return {Rebased(stop.plan, path, s_ego, snap.t), stop.status == SpeedStatus::kOk};
+  }
+
+  // `plan` (stations from 0) sampled along `path` from station s0 at time t0, holding 3 s.
+  static Trajectory Rebased(const SpeedPlan& plan, const Path& path, double s0, double t0) {
+    Trajectory traj = SampleTrajectory(plan, path, t0, kPlanDt, 3.0);
     for (auto& p : traj.points) {
-      p.s += s_ego;
+      p.s += s0;
       const PathPoint q = path.At(p.s);
       p.position = q.position;
       p.yaw = q.heading;
       p.curvature = q.curvature;
     }
-    return {std::move(traj), stop.status == SpeedStatus::kOk};
+    return traj;
+  }
+
+  // Continue and clear along the previous plan's path with the comfortable profile from the
+  // ego's state (step 11, clearing: checked); nullopt when that path is (almost) used up or the
+  // profile cannot follow it.
+  std::optional<Trajectory> ClearAlongPrevious(const Cycle& c) const {
+    if (last_plan.empty()) return std::nullopt;
+    const Path& path = last_plan.path;
+    const double s0 = path.Project(c.snap.ego.position).s;
+    if (path.length() - s0 < 2.0) return std::nullopt;
+    const SpeedLimits& lim = opt.speed.limits;
+    const SpeedPlanResult plan = PlanComfortProfile(
+        std::max(c.snap.ego.speed, 0.0), Bound(c.a0, lim.a_min, lim.a_max), path.length() - s0,
+        Curvature(path, s0, path.length()), FreeSpeed(), lim);
+    if (plan.status != SpeedStatus::kOk) return std::nullopt;
+    return SampleAlongPath(path, c.snap.t, c.snap.t + plan.plan.duration() + 1.0, kPlanDt,
+                           [&](double t) {
+                             MotionSample m = plan.plan.At(t);
+                             m.s = std::min(m.s + s0, path.length());
+                             return m;
+                           });
   }
 
   // Standing at station s of `path` for 3 s from t.
@@ -1270,11 +1312,23 @@ struct IcmpPlanner::Impl {
     }
     StopPlan stop = PlanStop(c.snap, c.a0);
     Attempt clear;
-    if (c.in_zone || !stop.feasible) {
+    const bool checked = opt.clearing == Clearing::kChecked;
+    const bool in_no_lane =
+        std::none_of(c.entered.begin(), c.entered.end(), [](bool e) { return e; });
+    if (!stop.feasible && checked && in_no_lane) {
+      // not yet in a lane: only a plan that passes every check, after every relevant vehicle;
+      // else the hardest stop the car can make
+      clear = TryCandidate(c, FrameOf(c, -1));
+    } else if (c.in_zone || !stop.feasible) {
       CandidateFrame f;
       f.clearing = true;
       clear = TryCandidate(c, f);
-      if (!clear.feasible && last_go && !last_plan.empty()) {
+      if (!clear.feasible && checked) {
+        if (std::optional<Trajectory> along = ClearAlongPrevious(c)) {
+          clear.feasible = true;
+          clear.trajectory = std::move(*along);
+        }
+      } else if (!clear.feasible && last_go && !last_plan.empty()) {
         clear.feasible = true;
         clear.trajectory = last_plan;
       }

@@ -41,6 +41,14 @@ enum class PathTangent { kTurn, kTowardD };
 /// to max_speed_mps, which also joins the candidate profiles as a whole motion to D.
 enum class SpeedToD { kRamp, kComfort };
 
+/// Clearing (step 11). kUnchecked, the earlier reading: too close to stop comfortably before the
+/// first zone, the ego continues without order and TTC checks, and inside a lane a failed
+/// clearing plan falls back on the previous plan (or a stop). kChecked: not yet in a lane, the
+/// ego goes only with a plan that passes every check, else brakes as hard as the car may;
+/// inside a lane a failed clearing plan becomes the comfortable profile along the previous
+/// plan's path (never a stop in a lane, never a stale timing).
+enum class Clearing { kUnchecked, kChecked };
+
 struct IcmpOptions {
   // cooperation criteria (§3.3, §4.2)
   double threshold_h_mps2 = -0.15;         // H [m/s^2]
@@ -53,6 +61,7 @@ struct IcmpOptions {
   // the earlier reading stays the default until the turn's tangent is safe (docs/results.md)
   PathTangent path_tangent = PathTangent::kTowardD;
   SpeedToD speed_to_d = SpeedToD::kRamp;
+  Clearing clearing = Clearing::kUnchecked;
   std::string models;       // folder of leading.yaml and following.yaml; empty: the shipped models
   int conflict_points = 8;  // K per candidate (mean, quantiles, last P_c)
   double crossing_band_m = 4.0;  // P_c within this of the nominal crossing along the lane
@@ -133,6 +142,15 @@ struct IcmpOptions {
                           Range::Any(),
                           {"ramp", "comfort"}},
                 speed_to_d);
+    VisitChoice(v,
+                FieldInfo{"clearing",
+                          "",
+                          "unchecked: short of the zone clear without checks, in a lane fall "
+                          "back on the previous plan; checked: short of the zone go only with a "
+                          "checked plan, in a lane never stop",
+                          Range::Any(),
+                          {"unchecked", "checked"}},
+                clearing);
     v(FieldInfo{"models", "",
                 "folder with the conflict-point models leading.yaml and following.yaml (turnlab "
                 "gmm fit), relative to the scenario file; empty: the shipped models"},
