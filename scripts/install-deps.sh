@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libbullet-dev libeigen3-dev libnlopt-cxx-dev libosmesa6-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
   libpng-dev libfreetype-dev fonts-dejavu-core
   ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev
