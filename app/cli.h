@@ -28,6 +28,9 @@ using Action = std::function<int()>;
 /// run, validate, demo, scenario-reference (app/run_commands.cpp).
 void AddRunCommands(CLI::App& app, Action& action);
 void AddDataCommands(CLI::App& app, Action& action);
+/// data import, intent eval (app/real_data_commands.cpp).
+void AddImportCommand(CLI::App& data, Action& action);
+void AddIntentCommands(CLI::App& app, Action& action);
 /// study, study merge, track, track merge (app/study_commands.cpp).
 void AddStudyCommands(CLI::App& app, Action& action);
 /// score RUN_DIR (app/score_commands.cpp).

@@ -102,7 +102,40 @@ struct FitFlags {
   long long seed = 1;
   std::string out;
   std::vector<std::string> filters;
+  int holdout_every = 0;
 };
+
+std::vector<std::pair<std::string, std::string>> Filters(const std::vector<std::string>& texts) {
+  std::vector<std::pair<std::string, std::string>> filters;
+  for (const auto& text : texts) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw BadInput("--filter \"" + text + "\": expected COLUMN=VALUE");
+    }
+    filters.push_back({text.substr(0, eq), text.substr(eq + 1)});
+  }
+  return filters;
+}
+
+// Rows i with i % every == 0 (held) or the others, in order; every 0 keeps all rows as the rest.
+Eigen::MatrixXd EveryNth(const Eigen::MatrixXd& data, int every, bool held) {
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < data.rows(); ++i) {
+    if ((every > 0 && i % every == 0) == held) keep.push_back(i);
+  }
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(keep.size()), data.cols());
+  for (std::size_t k = 0; k < keep.size(); ++k)
+    out.row(static_cast<Eigen::Index>(k)) = data.row(keep[k]);
+  return out;
+}
+
+double MeanLogLikelihood(const planner::GaussianMixture& model, const Eigen::MatrixXd& data) {
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < data.rows(); ++i) {
+    sum += planner::GmmLogDensity(model, data.row(i).transpose());
+  }
+  return sum / static_cast<double>(data.rows());
+}
 
 int RunFit(const FitFlags& f) {
   const std::vector<std::string> inputs = Names("--inputs", f.inputs);
@@ -114,15 +147,9 @@ int RunFit(const FitFlags& f) {
       throw BadInput("column \"" + dims[i] + "\" given twice in --inputs/--outputs");
     }
   }
-  std::vector<std::pair<std::string, std::string>> filters;
-  for (const auto& text : f.filters) {
-    const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw BadInput("--filter \"" + text + "\": expected COLUMN=VALUE");
-    }
-    filters.push_back({text.substr(0, eq), text.substr(eq + 1)});
-  }
-  const datasets::CsvColumns table = datasets::LoadCsvColumns(f.data, dims, filters);
+  const datasets::CsvColumns table = datasets::LoadCsvColumns(f.data, dims, Filters(f.filters));
+  const Eigen::MatrixXd train = EveryNth(table.data, f.holdout_every, false);
+  const Eigen::MatrixXd held = EveryNth(table.data, f.holdout_every, true);
 
   planner::GmmFitOptions options;
   options.components = f.components;
@@ -130,7 +157,7 @@ int RunFit(const FitFlags& f) {
   options.restarts = f.restarts;
   if (const auto errors = ValidateFields(options); !errors.empty()) throw BadInput(errors.front());
   RandomStream rng(static_cast<std::uint64_t>(f.seed));
-  const planner::GmmFit fit = planner::FitGmm(table.data, options, rng, dims);
+  const planner::GmmFit fit = planner::FitGmm(train, options, rng, dims);
 
   std::printf("data: %s, %lld of %d rows", f.data.c_str(),
               static_cast<long long>(table.data.rows()), table.lines_read);
@@ -144,12 +171,46 @@ int RunFit(const FitFlags& f) {
               f.components == 0 ? " (chosen by BIC)" : "");
   std::printf("mean log-likelihood per sample: %.6f nats\n", fit.mean_log_likelihood);
   std::printf("BIC: %.3f\n", fit.bic);
+  if (held.rows() > 0) {
+    std::printf(
+        "held out every %d-th row: %lld rows (fit on %lld), mean log-likelihood %.6f nats\n",
+        f.holdout_every, static_cast<long long>(held.rows()), static_cast<long long>(train.rows()),
+        MeanLogLikelihood(fit.model, held));
+  }
   std::printf("EM iterations: %d (%s)\n", fit.iterations,
               fit.converged ? "converged" : "not converged");
   if (!f.out.empty()) {
     planner::SaveGmmYaml(f.out, fit.model);
     std::printf("model written to %s\n", f.out.c_str());
   }
+  return kExitOk;
+}
+
+// ---- gmm score ------------------------------------------------------------------------------
+
+struct ScoreFlags {
+  std::string model;
+  std::string data;
+  std::vector<std::string> filters;
+  int every = 0;
+};
+
+int RunScore(const ScoreFlags& f) {
+  planner::GaussianMixture model;
+  try {
+    model = planner::LoadGmmYaml(f.model);
+  } catch (const std::exception& e) {
+    throw BadInput(e.what());
+  }
+  if (model.dims.empty())
+    throw BadInput(f.model + ": the model names no dims to read from the CSV");
+  const datasets::CsvColumns table =
+      datasets::LoadCsvColumns(f.data, model.dims, Filters(f.filters));
+  const Eigen::MatrixXd rows = f.every > 0 ? EveryNth(table.data, f.every, true) : table.data;
+  std::printf("model: %s (%s), data: %s, %lld rows%s\n", f.model.c_str(), Join(model.dims).c_str(),
+              f.data.c_str(), static_cast<long long>(rows.rows()),
+              f.every > 0 ? (" (every " + std::to_string(f.every) + "-th)").c_str() : "");
+  std::printf("mean log-likelihood per sample: %.6f nats\n", MeanLogLikelihood(model, rows));
   return kExitOk;
 }
 
@@ -240,8 +301,9 @@ int RunCondition(const ConditionFlags& f) {
 }  // namespace
 
 void AddDataCommands(CLI::App& app, Action& action) {
-  CLI::App* data = app.add_subcommand("data", "Synthetic naturalistic left-turn data");
+  CLI::App* data = app.add_subcommand("data", "Naturalistic left-turn data: synthetic or recorded");
   data->require_subcommand(1);
+  AddImportCommand(*data, action);
   auto synth_flags = std::make_shared<SynthFlags>();
   CLI::App* synth =
       data->add_subcommand("synth", "Run the human left-turn driver and record its interactions");
@@ -272,7 +334,23 @@ void AddDataCommands(CLI::App& app, Action& action) {
       ->check(CLI::Range(0LL, 9223372036854775807LL));
   fit->add_option("--out", fit_flags->out, "Write the model as YAML");
   fit->add_option("--filter", fit_flags->filters, "Keep rows with COLUMN=VALUE (repeatable)");
+  fit->add_option("--holdout-every", fit_flags->holdout_every,
+                  "Hold out every N-th kept row (0, 3, 6, ...) and score the model on them")
+      ->check(CLI::Range(2, 1000000));
   fit->callback([&action, fit_flags] { action = [fit_flags] { return RunFit(*fit_flags); }; });
+
+  auto score_flags = std::make_shared<ScoreFlags>();
+  CLI::App* score = gmm->add_subcommand(
+      "score", "Mean log-likelihood of a model on CSV rows (columns: its dims)");
+  score->add_option("--model", score_flags->model, "Model YAML (gmm fit --out)")->required();
+  score->add_option("--data", score_flags->data, "CSV file with a header")->required();
+  score->add_option("--filter", score_flags->filters, "Keep rows with COLUMN=VALUE (repeatable)");
+  score
+      ->add_option("--every", score_flags->every,
+                   "Score only every N-th kept row (the rows gmm fit --holdout-every N holds out)")
+      ->check(CLI::Range(2, 1000000));
+  score->callback(
+      [&action, score_flags] { action = [score_flags] { return RunScore(*score_flags); }; });
 
   auto cond_flags = std::make_shared<ConditionFlags>();
   CLI::App* cond = gmm->add_subcommand(

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   Action action;
   AddRunCommands(app, action);
   AddDataCommands(app, action);
+  AddIntentCommands(app, action);
   AddScoreCommands(app, action);
 
   try {

@@ -14,3 +14,7 @@ target_compile_definitions(app_study_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE
 turnlab_add_test(app_score_cli_test SOURCES score_cli_test.cpp LIBS turnlab_common nlohmann_json::nlohmann_json)
 add_dependencies(app_score_cli_test turnlab)
 target_compile_definitions(app_score_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")
+
+turnlab_add_test(app_real_data_cli_test SOURCES real_data_cli_test.cpp LIBS turnlab_common)
+add_dependencies(app_real_data_cli_test turnlab)
+target_compile_definitions(app_real_data_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")

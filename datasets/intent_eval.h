@@ -1,0 +1,52 @@
+// Table 1 of the paper (intention prediction) on recorded interactions: `turnlab intent eval`
+// (docs/real-data.md). An oncoming driver is predicted to yield when its cooperative
+// acceleration exceeds H and to preempt otherwise (paper §4.2), with the raw a_c of eq. 3 (the
+// paper's rule) or the physical ã_c; the positive class is preempt.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace turnlab::datasets {
+
+/// One scored interaction.
+struct IntentSample {
+  bool preempt = false;       // what the oncoming driver did
+  double a_c = 0.0;           // [m/s^2] eq. 3 at the decision instant
+  double a_c_physical = 0.0;  // [m/s^2] ã_c
+};
+
+struct IntentScore {
+  int records = 0;
+  int tp = 0, fp = 0, tn = 0, fn = 0;  // positive class preempt
+  double accuracy_pct = 0.0;           // [%]
+  double recall_pct = 0.0;             // [%] of the preempts predicted (0 when there are none)
+};
+
+/// The rule "yield when the acceleration > h" with a_c (physical false) or ã_c (true).
+IntentScore ScoreRule(const std::vector<IntentSample>& samples, double h, bool physical);
+
+/// Predicting the majority outcome for every record (preempt on a tie).
+IntentScore MajorityBaseline(const std::vector<IntentSample>& samples);
+
+/// The H that fits best and its bootstrap interval.
+struct ThresholdFit {
+  double h = 0.0;             // [m/s^2] median of the thresholds of highest accuracy
+  double accuracy_pct = 0.0;  // [%] at h
+  double lo = 0.0, hi = 0.0;  // [m/s^2] 5 % and 95 % quantiles of h over the resamples
+  int resamples = 0;
+};
+
+/// Fits H over the midpoints between sorted distinct values (at least one sample), and refits
+/// on `resamples` bootstrap resamples drawn from RandomStream(seed).
+ThresholdFit FitThreshold(const std::vector<IntentSample>& samples, bool physical, int resamples,
+                          std::uint64_t seed);
+
+/// The scored interactions of `path` (interactions.csv of `turnlab data import`) of class
+/// `control` ("all": every class). Throws CsvError naming the file, line and column.
+std::vector<IntentSample> LoadIntentSamples(const std::filesystem::path& path,
+                                            const std::string& control);
+
+}  // namespace turnlab::datasets
