@@ -454,8 +454,8 @@ ImportResult ImportInteraction(const LaneletMap& map,
     // naturalistic rows: the scored pairs, following when a partner ahead shares the lane
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       InteractionRow row;
-      if (!pairs[k].scored || !NaturalisticRow(left, *partners[k], pairs[k], &row) ||
-          row.d > o.max_distance_m)
+      if (!pairs[k].scored || pairs[k].control != "permissive" ||
+          !NaturalisticRow(left, *partners[k], pairs[k], &row) || row.d > o.max_distance_m)
         continue;
       row.run = run;
       row.seed = left.file;
@@ -569,6 +569,28 @@ std::string CountsText(const ImportResult& r) {
   for (const auto& [name, row] : p) {
     s += "  " + name;
     for (int k = 0; k < 4; ++k) s += "," + std::to_string(row[k]);
+    s += "\n";
+  }
+  // left turns: medians and 10-90 % ranges per approach control
+  std::map<std::string, std::array<std::vector<double>, 5>> turns;
+  for (const auto& t : r.left_turns) {
+    auto& v = turns[t.control];
+    v[0].push_back(t.entry_to_exit_s);
+    v[1].push_back(t.entry_speed_mps);
+    v[2].push_back(t.min_speed_mps);
+    v[3].push_back(t.exit_speed_mps);
+    v[4].push_back(t.peak_lat_accel_mps2);
+  }
+  s += "left turns by approach control: control,turns,median [p10, p90] of entry_to_exit_s,"
+       "entry_speed_mps,min_speed_mps,exit_speed_mps,peak_lat_accel_mps2\n";
+  for (auto& [name, v] : turns) {
+    s += "  " + name + "," + std::to_string(v[0].size());
+    for (auto& x : v) {
+      std::sort(x.begin(), x.end());
+      auto q = [&](double u) { return x[static_cast<std::size_t>(u * (x.size() - 1) + 0.5)]; };
+      s += "," + FormatFixed(q(0.5), 2) + " [" + FormatFixed(q(0.1), 2) + ", " +
+           FormatFixed(q(0.9), 2) + "]";
+    }
     s += "\n";
   }
   return s;

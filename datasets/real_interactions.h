@@ -115,7 +115,7 @@ struct ImportResult {
   std::vector<TrackManoeuvre> tracks;
   std::vector<RealInteraction> interactions;
   std::vector<LeftTurnRecord> left_turns;
-  std::vector<InteractionRow> naturalistic;  // rows of the synthetic schema
+  std::vector<InteractionRow> naturalistic;  // rows of the synthetic schema, permissive pairs
 };
 
 /// Imports the tracks of `files` (each one recording on `map`). Deterministic.

@@ -190,6 +190,7 @@ TEST(RealInteractions, RegulatoryElementsSetTheClass) {
   const ImportResult aws =
       ImportInteraction(ParseLaneletMap(CrossingMap("all_way_stop"), "m.osm"), {Tracks(0.1)});
   EXPECT_EQ(aws.interactions[0].control, "all_way_stop");
+  EXPECT_TRUE(aws.naturalistic.empty());  // the conflict-point rows are of permissive turns only
   EXPECT_NE(InteractionsCsvText(aws).find(",all_way_stop,"), std::string::npos);
 }
 
