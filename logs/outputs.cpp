@@ -52,27 +52,48 @@ const EgoSample* EgoAt(const RunLog& log, double t) {
 
 }  // namespace
 
+// x with `decimals` decimals, "0.000" rather than "-0.000" for a value that rounds to zero (as
+// INTERACTION's files are written).
+std::string Decimals(double x, int decimals) {
+  std::string text = FormatFixed(x, decimals);
+  if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
+  return text;
+}
+
+std::string TrackRow(int id, long frame, long ms, const Vec2& c, const Vec2& v, double yaw,
+                     double length, double width) {
+  return std::to_string(id) + "," + std::to_string(frame) + "," + std::to_string(ms) + ",car," +
+         Decimals(c.x, 3) + "," + Decimals(c.y, 3) + "," + Decimals(v.x, 3) + "," +
+         Decimals(v.y, 3) + "," + Decimals(yaw, 4) + "," + Decimals(length, 2) + "," +
+         Decimals(width, 2) + "\n";
+}
+
+// Rows sorted by track and frame, frames counted from 1 (recording instant k is frame k + 1), the
+// oncoming vehicles under their ids, the ego last, one above the largest of them.
 std::string TracksCsv(const RunLog& log) {
-  std::string out = "track_id,frame_id,timestamp_ms,agent_type,x,y,vx,vy,psi_rad,length,width\n";
   const double rec_dt = log.scenario.simulation.record_dt_s;
   const auto& vp = log.scenario.ego.vehicle;
-  std::size_t vi = 0;
+  auto frame = [&](double t) { return std::lround(t / rec_dt) + 1; };
+  int ego_id = 1;
+  std::vector<const VehicleSample*> rows;
+  for (const VehicleSample& m : log.vehicles) {
+    rows.push_back(&m);
+    ego_id = std::max(ego_id, m.id + 1);
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const VehicleSample* a, const VehicleSample* b) {
+    return a->id < b->id;  // stable: each track keeps its time order
+  });
+  std::string out = "track_id,frame_id,timestamp_ms,agent_type,x,y,vx,vy,psi_rad,length,width\n";
+  for (const VehicleSample* m : rows) {
+    out += TrackRow(m->id, frame(m->t), std::lround(m->t * 1000.0), m->state.position,
+                    m->state.velocity(), m->state.yaw, m->box.length, m->box.width);
+  }
   for (const double t : log.record_times) {
-    const long frame = std::lround(t / rec_dt);
-    const long ms = std::lround(t * 1000.0);
     if (const EgoSample* e = EgoAt(log, t)) {
       const VehicleState& s = e->state;
-      const Vec2 c = s.position + Heading(s.yaw) * vp.center_offset_m();
-      const Vec2 v = s.velocity();
-      Append(out, "0,%ld,%ld,car,%.3f,%.3f,%.3f,%.3f,%.4f,%.2f,%.2f\n", frame, ms, c.x, c.y, v.x,
-             v.y, s.yaw, vp.length_m, vp.width_m);
-    }
-    for (; vi < log.vehicles.size() && log.vehicles[vi].t <= t + 1e-9; ++vi) {
-      const VehicleSample& m = log.vehicles[vi];
-      const Vec2 v = m.state.velocity();
-      Append(out, "%d,%ld,%ld,car,%.3f,%.3f,%.3f,%.3f,%.4f,%.2f,%.2f\n", m.id, frame, ms,
-             m.state.position.x, m.state.position.y, v.x, v.y, m.state.yaw, m.box.length,
-             m.box.width);
+      out += TrackRow(ego_id, frame(t), std::lround(t * 1000.0),
+                      s.position + Heading(s.yaw) * vp.center_offset_m(), s.velocity(), s.yaw,
+                      vp.length_m, vp.width_m);
     }
   }
   return out;

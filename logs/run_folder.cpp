@@ -6,11 +6,13 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string_view>
 #include <vector>
 
+#include "common/format.h"
 #include "logs/csv_table.h"
 #include "sim/scenario_loader.h"
 
@@ -168,52 +170,67 @@ void ReadEgo(const fs::path& path, RunLog& log) {
   }
 }
 
-/// tracks.csv (poses) joined row by row with drivers.csv (driver memory): both list the active
-/// vehicles of every recording instant in the same order.
+/// tracks.csv (poses, sorted by track and frame, the ego the last track) joined with drivers.csv
+/// (driver memory, by recording instant) on track id and time.
 void ReadVehicles(const fs::path& tracks_path, const fs::path& drivers_path, RunLog& log) {
   const CsvTable tracks(tracks_path);
   const std::size_t id = tracks.Column("track_id"), ms = tracks.Column("timestamp_ms"),
-                    x = tracks.Column("x"), y = tracks.Column("y"), vx = tracks.Column("vx"),
-                    vy = tracks.Column("vy"), psi = tracks.Column("psi_rad"),
+                    x = tracks.Column("x"), y = tracks.Column("y"), psi = tracks.Column("psi_rad"),
                     length = tracks.Column("length"), width = tracks.Column("width");
+  tracks.Column("vx");  // required by the format, not kept
+  tracks.Column("vy");
+  // the rows of each track, in the order INTERACTION's reader demands
+  std::map<std::pair<int, long long>, std::size_t> rows;  // (track, ms) -> row
+  std::vector<double> times;
+  for (std::size_t r = 0; r < tracks.rows(); ++r) {
+    const int vid = tracks.Integer(r, id);
+    const long long t_ms = std::llround(tracks.Number(r, ms));
+    if (r > 0) {
+      const int prev = tracks.Integer(r - 1, id);
+      if (vid < prev)
+        tracks.Fail(tracks.Line(r), "track_id goes down: rows must be sorted by track");
+      if (vid == prev && t_ms <= std::llround(tracks.Number(r - 1, ms))) {
+        tracks.Fail(tracks.Line(r),
+                    "timestamp_ms does not increase within track " + std::to_string(vid));
+      }
+    }
+    rows[{vid, t_ms}] = r;
+    times.push_back(static_cast<double>(t_ms) / 1000.0);
+  }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  log.record_times = times;
+  const int ego = tracks.rows() > 0 ? tracks.Integer(tracks.rows() - 1, id) : 0;
+
   const CsvTable drivers(drivers_path);
   auto dc = [&](std::string_view n) { return drivers.Column(n); };
-  const std::size_t d_id = dc("track_id"), d_lane = dc("lane"), d_s = dc("s"),
+  const std::size_t d_t = dc("t"), d_id = dc("track_id"), d_lane = dc("lane"), d_s = dc("s"),
                     d_speed = dc("speed"), d_accel = dc("accel"), d_decision = dc("decision"),
                     d_interacting = dc("interacting"), d_committed = dc("committed"),
                     d_ac = dc("a_c"), d_tl = dc("t_l"), d_released = dc("released"),
                     d_braking = dc("braking_for_ego");
-  std::size_t dr = 0;
-  for (std::size_t r = 0; r < tracks.rows(); ++r) {
-    const double t = tracks.Number(r, ms) / 1000.0;
-    if (log.record_times.empty() || t > log.record_times.back() + 1e-9) {
-      log.record_times.push_back(t);
-    } else if (t < log.record_times.back() - 1e-9) {
-      tracks.Fail(tracks.Line(r), "column timestamp_ms goes back in time");
+  std::vector<bool> used(tracks.rows(), false);
+  for (std::size_t dr = 0; dr < drivers.rows(); ++dr) {
+    const int vid = drivers.Integer(dr, d_id);
+    const double t_s = drivers.Number(dr, d_t);
+    const auto it = rows.find({vid, std::llround(t_s * 1000.0)});
+    if (vid == ego || it == rows.end()) {
+      drivers.Fail(drivers.Line(dr), "track_id " + std::to_string(vid) +
+                                         " at t = " + FormatG(t_s, 6) + " s has no row in " +
+                                         tracks_path.filename().string());
     }
-    const int vid = tracks.Integer(r, id);
-    if (vid == 0) continue;  // the ego: ego.csv has it at every step
-    if (dr >= drivers.rows()) {
-      tracks.Fail(tracks.Line(r), "track " + std::to_string(vid) + " has no row in " +
-                                      drivers_path.filename().string());
-    }
-    if (drivers.Integer(dr, d_id) != vid) {
-      drivers.Fail(drivers.Line(dr), "track_id " + std::to_string(drivers.Integer(dr, d_id)) +
-                                         ": expected " + std::to_string(vid) + " (row order of " +
-                                         tracks_path.filename().string() + ")");
-    }
+    const std::size_t r = it->second;
+    used[r] = true;
     VehicleSample v;
-    v.t = t;
+    v.t = static_cast<double>(std::llround(tracks.Number(r, ms))) / 1000.0;
     v.id = vid;
     v.lane = drivers.Integer(dr, d_lane);
     v.s = drivers.Number(dr, d_s);
-    v.state.t = t;
+    v.state.t = v.t;
     v.state.position = {tracks.Number(r, x), tracks.Number(r, y)};
     v.state.yaw = tracks.Number(r, psi);
     v.state.speed = drivers.Number(dr, d_speed);
     v.state.accel = drivers.Number(dr, d_accel);
-    (void)vx;
-    (void)vy;
     v.box = {tracks.Number(r, length), tracks.Number(r, width)};
     world::DriverMemory& m = v.memory;
     const int line = drivers.Line(dr);
@@ -227,11 +244,14 @@ void ReadVehicles(const fs::path& tracks_path, const fs::path& drivers_path, Run
     m.released = drivers.Flag(dr, d_released);
     m.braking_for_ego = drivers.Flag(dr, d_braking);
     log.vehicles.push_back(v);
-    ++dr;
   }
-  if (dr != drivers.rows()) {
-    drivers.Fail(drivers.Line(dr),
-                 "row without a matching row in " + tracks_path.filename().string());
+  for (std::size_t r = 0; r < tracks.rows(); ++r) {
+    const int vid = tracks.Integer(r, id);
+    if (!used[r] && vid != ego) {
+      tracks.Fail(tracks.Line(r), "track " + std::to_string(vid) + " at timestamp_ms " +
+                                      FormatG(tracks.Number(r, ms), 10) + " has no row in " +
+                                      drivers_path.filename().string());
+    }
   }
 }
 

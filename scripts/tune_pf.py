@@ -100,7 +100,7 @@ def run_pet(tracks_csv):
                     occ[cell] = [t, t]
                 else:
                     span[1] = t
-    ego = occupancy.pop(0, {})
+    ego = occupancy.pop(max(occupancy), {})  # the ego is the last track
     best = math.inf
     for occ in occupancy.values():
         for cell, (v_in, v_out) in occ.items():

@@ -32,7 +32,7 @@ turnlab_folder_tests(sim LIBS turnlab_sim turnlab_logs)  # the run loop and what
 turnlab_folder_tests(eval LIBS turnlab_eval turnlab_logs)  # metrics as summary.json holds them
 turnlab_folder_tests(logs LIBS turnlab_logs)
 turnlab_folder_tests(study LIBS turnlab_study)
-turnlab_folder_tests(datasets LIBS turnlab_datasets)
+turnlab_folder_tests(datasets LIBS turnlab_datasets turnlab_logs)  # run_tracks: tracks.csv read back
 turnlab_folder_tests(render LIBS turnlab_render)
 turnlab_folder_tests(replay LIBS turnlab_replay)
 add_subdirectory(app)

@@ -53,6 +53,19 @@ TEST(RealDataCli, ImportWritesPairsAndIntentEvalScoresThem) {
   EXPECT_EQ(gmm.exit_code, 0) << gmm.output;
 }
 
+TEST(RealDataCli, DemoTracksPassTheInteractionReaderOfTheImporter) {
+  const auto out = Out("demo");
+  const Result run = Cli("run embedded:default --out " + (out / "run").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // the importer reads tracks with the rules of INTERACTION's reader (sorted, ids from 1)
+  const Result r = Cli("data import --tracks " + (out / "run" / "tracks.csv").string() + " --map " +
+                       kFiles + "crossing.osm --out " + (out / "import").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 track files, "), std::string::npos) << r.output;
+  const std::string manoeuvres = Slurp(out / "import" / "manoeuvres.csv");
+  EXPECT_NE(manoeuvres.find(",left,trajectory,"), std::string::npos) << manoeuvres;  // the ego
+}
+
 TEST(RealDataCli, HeldOutLogLikelihoodOfFitIsWhatScoreGivesOnTheSameRows) {
   const auto out = Out("holdout");
   std::filesystem::create_directories(out);
