@@ -186,6 +186,15 @@ int RunFit(const FitFlags& f) {
   return kExitOk;
 }
 
+// A model file of the command line: its problems are the user's (exit 2).
+planner::GaussianMixture LoadModel(const std::string& path) {
+  try {
+    return planner::LoadGmmYaml(path);
+  } catch (const std::exception& e) {
+    throw BadInput(e.what());
+  }
+}
+
 // ---- gmm score ------------------------------------------------------------------------------
 
 struct ScoreFlags {
@@ -196,12 +205,7 @@ struct ScoreFlags {
 };
 
 int RunScore(const ScoreFlags& f) {
-  planner::GaussianMixture model;
-  try {
-    model = planner::LoadGmmYaml(f.model);
-  } catch (const std::exception& e) {
-    throw BadInput(e.what());
-  }
+  planner::GaussianMixture model = LoadModel(f.model);
   if (model.dims.empty())
     throw BadInput(f.model + ": the model names no dims to read from the CSV");
   const datasets::CsvColumns table =
@@ -233,12 +237,7 @@ int DimIndex(const planner::GaussianMixture& m, const std::string& name, const s
 }
 
 int RunCondition(const ConditionFlags& f) {
-  planner::GaussianMixture model;
-  try {
-    model = planner::LoadGmmYaml(f.model);
-  } catch (const std::exception& e) {
-    throw BadInput(e.what());
-  }
+  planner::GaussianMixture model = LoadModel(f.model);
   const int dim = model.dimension();
   if (model.dims.empty()) {
     for (int i = 0; i < dim; ++i) model.dims.push_back("x" + std::to_string(i));

@@ -40,13 +40,12 @@ std::pair<double, double> BestThreshold(std::vector<std::pair<double, bool>> v) 
   return {best_h[best_h.size() / 2], 100.0 * best / n};
 }
 
-}  // namespace
-
-IntentScore ScoreRule(const std::vector<IntentSample>& samples, double h, bool physical) {
+// Confusion counts of predicting preempt for the samples where `predict_preempt` says so.
+template <class Rule>
+IntentScore Score(const std::vector<IntentSample>& samples, Rule predict_preempt) {
   IntentScore s;
   for (const auto& x : samples) {
-    const bool predict_preempt = !(Value(x, physical) > h);
-    if (predict_preempt) {
+    if (predict_preempt(x)) {
       ++(x.preempt ? s.tp : s.fp);
     } else {
       ++(x.preempt ? s.fn : s.tn);
@@ -56,20 +55,17 @@ IntentScore ScoreRule(const std::vector<IntentSample>& samples, double h, bool p
   return s;
 }
 
+}  // namespace
+
+IntentScore ScoreRule(const std::vector<IntentSample>& samples, double h, bool physical) {
+  return Score(samples, [&](const IntentSample& x) { return !(Value(x, physical) > h); });
+}
+
 IntentScore MajorityBaseline(const std::vector<IntentSample>& samples) {
   int preempts = 0;
   for (const auto& x : samples) preempts += x.preempt ? 1 : 0;
-  const bool predict_preempt = 2 * preempts >= static_cast<int>(samples.size());
-  IntentScore s;
-  for (const auto& x : samples) {
-    if (predict_preempt) {
-      ++(x.preempt ? s.tp : s.fp);
-    } else {
-      ++(x.preempt ? s.fn : s.tn);
-    }
-  }
-  Finish(&s);
-  return s;
+  const bool majority_preempt = 2 * preempts >= static_cast<int>(samples.size());
+  return Score(samples, [&](const IntentSample&) { return majority_preempt; });
 }
 
 ThresholdFit FitThreshold(const std::vector<IntentSample>& samples, bool physical, int resamples,
