@@ -1,5 +1,6 @@
 // turnlab data import / intent eval: recorded INTERACTION tracks on their Lanelet2 map, and the
 // paper's intention prediction scored on them (docs/real-data.md).
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -61,7 +62,11 @@ struct IntentFlags {
   std::string control = "permissive";
   int resamples = 1000;
   long long seed = 1;
+  bool curve = false;
 };
+
+// Bin edges of the printed yield curve [m/s^2].
+const std::vector<double> kCurveEdges = {-3.0, -2.0, -1.0, -0.5, -0.15, 0.0, 0.5, 1.0, 2.0};
 
 std::string ScoreJson(const datasets::IntentScore& s) {
   return "{\"records\": " + std::to_string(s.records) +
@@ -103,6 +108,17 @@ int RunIntentEval(const IntentFlags& f) {
       s += ", \"fit\": {\"paper\": " + FitJson(fit_paper) +
            ", \"physical\": " + FitJson(fit_physical) + "}";
     }
+    if (f.curve) {
+      std::string bins;
+      for (const auto& b : datasets::YieldCurve(samples, kCurveEdges)) {
+        bins += std::string(bins.empty() ? "" : ", ") +
+                "{\"lo\": " + (std::isfinite(b.lo) ? FormatG(b.lo, 15) : "null") +
+                ", \"hi\": " + (std::isfinite(b.hi) ? FormatG(b.hi, 15) : "null") +
+                ", \"records\": " + std::to_string(b.records) +
+                ", \"yields\": " + std::to_string(b.yields) + "}";
+      }
+      s += ", \"curve\": [" + bins + "]";
+    }
     std::printf("%s}\n", s.c_str());
     return kExitOk;
   }
@@ -112,6 +128,15 @@ int RunIntentEval(const IntentFlags& f) {
   PrintScore("paper rule (a_c > H yields)", paper);
   PrintScore("physical (ã_c > H yields)", physical);
   PrintScore("majority class", majority);
+  if (f.curve) {
+    std::printf("yield curve over ã_c [m/s^2]: bin, interactions, yields, share\n");
+    for (const auto& b : datasets::YieldCurve(samples, kCurveEdges)) {
+      std::printf(
+          "  (%s, %s]  %5d  %5d  %s\n", FormatG(b.lo, 3).c_str(), FormatG(b.hi, 3).c_str(),
+          b.records, b.yields,
+          b.records > 0 ? (FormatFixed(100.0 * b.yields / b.records, 1) + " %").c_str() : "–");
+    }
+  }
   if (f.fit) {
     std::printf("best H (bootstrap %d resamples, seed %lld, 90 %% interval):\n", f.resamples,
                 f.seed);
@@ -150,6 +175,7 @@ void AddIntentCommands(CLI::App& app, Action& action) {
   eval->add_option("--h", f->h, "Threshold H [m/s^2]")->check(CLI::Range(-20.0, 20.0));
   eval->add_flag("--json", f->json, "Print JSON");
   eval->add_flag("--fit", f->fit, "Fit H with a bootstrap 90 % interval");
+  eval->add_flag("--curve", f->curve, "Print the yield share per ã_c bin");
   eval->add_option("--control", f->control, "Class of interactions")
       ->check(CLI::IsMember({"permissive", "stop", "all_way_stop", "all"}));
   eval->add_option("--resamples", f->resamples, "Bootstrap resamples")

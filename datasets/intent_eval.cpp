@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/random.h"
 #include "datasets/naturalistic_data.h"
@@ -66,6 +67,25 @@ IntentScore MajorityBaseline(const std::vector<IntentSample>& samples) {
   for (const auto& x : samples) preempts += x.preempt ? 1 : 0;
   const bool majority_preempt = 2 * preempts >= static_cast<int>(samples.size());
   return Score(samples, [&](const IntentSample&) { return majority_preempt; });
+}
+
+std::vector<YieldBin> YieldCurve(const std::vector<IntentSample>& samples,
+                                 const std::vector<double>& edges) {
+  std::vector<YieldBin> bins;
+  double lo = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i <= edges.size(); ++i) {
+    const double hi = i < edges.size() ? edges[i] : std::numeric_limits<double>::infinity();
+    YieldBin b{lo, hi, 0, 0};
+    for (const auto& x : samples) {
+      if (x.a_c_physical > lo && x.a_c_physical <= hi) {
+        ++b.records;
+        b.yields += x.preempt ? 0 : 1;
+      }
+    }
+    bins.push_back(b);
+    lo = hi;
+  }
+  return bins;
 }
 
 ThresholdFit FitThreshold(const std::vector<IntentSample>& samples, bool physical, int resamples,

@@ -31,6 +31,18 @@ IntentScore ScoreRule(const std::vector<IntentSample>& samples, double h, bool p
 /// Predicting the majority outcome for every record (preempt on a tie).
 IntentScore MajorityBaseline(const std::vector<IntentSample>& samples);
 
+/// One bin of the yield curve: the share of yields among the samples with lo < ã_c <= hi.
+struct YieldBin {
+  double lo = 0.0, hi = 0.0;  // [m/s^2]
+  int records = 0;
+  int yields = 0;
+};
+
+/// The yield curve over ã_c in bins between consecutive `edges` (ascending), plus one below the
+/// first and one above the last edge (bins without samples included).
+std::vector<YieldBin> YieldCurve(const std::vector<IntentSample>& samples,
+                                 const std::vector<double>& edges);
+
 /// The H that fits best and its bootstrap interval.
 struct ThresholdFit {
   double h = 0.0;             // [m/s^2] median of the thresholds of highest accuracy

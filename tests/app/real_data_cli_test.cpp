@@ -45,6 +45,13 @@ TEST(RealDataCli, ImportWritesPairsAndIntentEvalScoresThem) {
   ASSERT_EQ(fit.exit_code, 0) << fit.output;
   EXPECT_NE(fit.output.find("majority class"), std::string::npos) << fit.output;
   EXPECT_NE(fit.output.find("paper rule: H* = "), std::string::npos) << fit.output;
+  const Result curve =
+      Cli("intent eval --data " + (out / "interactions.csv").string() + " --curve --json");
+  ASSERT_EQ(curve.exit_code, 0) << curve.output;
+  // the yielding pair has ã_c above 2 m/s^2 (the left-turner 15 m from P, the oncoming car 25 m)
+  EXPECT_NE(curve.output.find("{\"lo\": 2, \"hi\": null, \"records\": 1, \"yields\": 1}"),
+            std::string::npos)
+      << curve.output;
 
   // the imported rows are what gmm fit takes
   const Result gmm =

@@ -51,6 +51,18 @@ TEST(IntentEval, FitFindsTheSeparatingThresholdAndBracketsIt) {
   EXPECT_EQ(again.hi, fit.hi);
 }
 
+TEST(IntentEval, YieldCurveCountsYieldsPerPhysicalAccelerationBin) {
+  const auto bins = YieldCurve(Samples(), {-0.55, 0.0});
+  ASSERT_EQ(bins.size(), 3u);
+  EXPECT_EQ(bins[0].records, 2);  // -1.0 (preempt), -0.6 (yield)
+  EXPECT_EQ(bins[0].yields, 1);
+  EXPECT_EQ(bins[1].records, 3);  // -0.5, -0.2 (preempts), -0.3 (yield)
+  EXPECT_EQ(bins[1].yields, 1);
+  EXPECT_EQ(bins[2].records, 1);  // 0.1
+  EXPECT_EQ(bins[2].yields, 1);
+  EXPECT_DOUBLE_EQ(bins[1].lo, -0.55);
+}
+
 TEST(IntentEval, LoadsScoredRowsOfTheClass) {
   const auto path = std::filesystem::temp_directory_path() / "intent_eval_test.csv";
   std::ofstream(path) << "control,preempt,scored,a_c,a_c_physical\n"
