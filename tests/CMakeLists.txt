@@ -45,6 +45,9 @@ if(TURNLAB_PYTHON3)
   add_test(NAME scripts_study_figures
            COMMAND ${TURNLAB_PYTHON3} ${TURNLAB_ROOT}/tests/scripts/study_figures_test.py
            WORKING_DIRECTORY ${TURNLAB_ROOT})
+  add_test(NAME scripts_yield_curve_figure
+           COMMAND ${TURNLAB_PYTHON3} ${TURNLAB_ROOT}/tests/scripts/yield_curve_figure_test.py
+           WORKING_DIRECTORY ${TURNLAB_ROOT})
 endif()
 
 # scripts/run-benchmarks.sh (make bench) on stand-in benchmark programs.
