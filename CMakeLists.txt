@@ -18,6 +18,7 @@ add_library(turnlab_warnings INTERFACE)
 target_compile_options(turnlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<BOOL:${TURNLAB_WERROR}>:-Werror>)
 
+include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED CONFIG)
@@ -98,3 +99,5 @@ if(TURNLAB_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+include(cmake/install.cmake)  # cmake --install, the plug-in SDK, make package

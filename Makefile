@@ -3,7 +3,7 @@ BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test bench format format-check clean
+.PHONY: all deps configure build demo test bench package format format-check clean
 
 all: build
 
@@ -24,6 +24,9 @@ test: build
 
 bench: build
 	./scripts/run-benchmarks.sh $(BUILD_DIR)
+
+package: build  # a .deb of the installed files (docs/plugins.md)
+	cmake --build $(BUILD_DIR) --target package
 
 format:
 	git ls-files '*.h' '*.cpp' | xargs clang-format -i

@@ -14,6 +14,7 @@
 #include "eval/metrics.h"
 #include "logs/outputs.h"
 #include "sim/embedded_scenarios.h"
+#include "sim/planner_plugin.h"
 #include "sim/scenario_loader.h"
 #include "sim/simulation.h"
 
@@ -23,6 +24,7 @@ namespace {
 struct RunFlags {
   std::string scenario;
   std::optional<std::string> planner;
+  std::string planner_lib;  // a planner plug-in (docs/plugins.md), run as the planner "plugin"
   std::optional<int> seed;
   std::optional<double> duration;
   std::string out;
@@ -56,6 +58,14 @@ sim::Scenario LoadScenarioArgument(const std::string& argument) {
 
 // Applies command-line overrides to a loaded scenario; bad values are bad input.
 void ApplyOverrides(sim::Scenario& s, const RunFlags& f) {
+  if (!f.planner_lib.empty()) {
+    if (f.planner && *f.planner != "plugin") {
+      throw BadInput("--planner " + *f.planner +
+                     " with --planner-lib: the plug-in runs as the planner plugin");
+    }
+    sim::LoadPlannerPlugin(f.planner_lib);
+    s.planner.name = "plugin";
+  }
   if (f.planner) s.planner.name = *f.planner;
   if (f.seed) s.seed = *f.seed;
   if (f.duration) s.duration_s = *f.duration;
@@ -114,6 +124,9 @@ void AddRunCommands(CLI::App& app, Action& action) {
       ->required();
   run->add_option("--planner", flags->planner,
                   "Planner, overriding the scenario's: " + Join(sim::PlannerNames(), ", "));
+  run->add_option("--planner-lib", flags->planner_lib,
+                  "Planner plug-in (a shared library, docs/plugins.md) to run as the planner "
+                  "plugin");
   run->add_option("--seed", flags->seed, "Seed, overriding the scenario's")
       ->check(CLI::Range(0, 2147483647));
   run->add_option("--duration", flags->duration, "Simulated seconds before a timeout")

@@ -29,6 +29,7 @@
 #include "common/embedded_file.h"
 #include "logs/outputs.h"
 #include "planner/icmp/icmp_planner.h"
+#include "sim/planner_plugin.h"
 #include "sim/simulation.h"
 #include "study/study.h"
 #include "study/study_report.h"
@@ -47,6 +48,7 @@ struct StudyFlags {
   std::string shard;
   bool keep_logs = false;
   bool figures = true;
+  std::string planner_lib;  // the planner "plugin" of the study's planners (docs/plugins.md)
 };
 
 struct MergeFlags {
@@ -361,7 +363,13 @@ void PrepareFolder(const fs::path& out, const study::StudySpec& spec) {
 }
 
 int RunStudy(const StudyFlags& f) {
+  if (!f.planner_lib.empty())
+    sim::LoadPlannerPlugin(f.planner_lib);  // the run processes inherit it
   const study::StudySpec spec = study::LoadStudyFile(f.study);
+  if (std::count(spec.planners.begin(), spec.planners.end(), "plugin") > 0 &&
+      !sim::PlannerPluginLoaded()) {
+    throw BadInput(f.study + ": planners lists plugin: pass --planner-lib PATH.so");
+  }
   std::vector<study::StudyRun> runs = study::ExpandStudy(spec);
   if (f.track) {  // every plan checked by both vehicle models (docs/tracking.md)
     for (auto& r : runs) r.resolved.simulation.check_drivability = true;
@@ -455,6 +463,8 @@ void AddStudyLikeCommand(CLI::App& app, Action& action, bool track) {
       ->check(CLI::Range(1, 256));
   study->add_option("--shard", flags->shard, "Run only slice I of N (1-based), e.g. 2/8");
   study->add_flag("--keep-logs", flags->keep_logs, "Write every run's logs into runs/<run id>/");
+  study->add_option("--planner-lib", flags->planner_lib,
+                    "Planner plug-in (docs/plugins.md), the study's planner plugin");
   study->add_flag("!--no-figures", flags->figures, "Skip the matplotlib figures");
 
   auto merge = std::make_shared<MergeFlags>();

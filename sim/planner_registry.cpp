@@ -5,6 +5,7 @@
 #include "common/error.h"
 #include "planner/baselines/gap_acceptance.h"
 #include "planner/baselines/potential_field.h"
+#include "sim/planner_plugin.h"
 
 namespace turnlab::sim {
 namespace {
@@ -29,6 +30,8 @@ constexpr PlannerEntry kPlanners[] = {
     {"icmp", "the intended cooperative motion planner (paper §3)", MakeIcmp},
     {"pf", "the predictive potential-field baseline", MakePotentialField},
     {"gap", "the gap-acceptance baseline (critical gap)", MakeGapAcceptance},
+    {"plugin", "the planner of the plug-in --planner-lib loads (docs/plugins.md)",
+     MakePluginPlanner},
 };
 
 }  // namespace

@@ -25,7 +25,7 @@ struct PlannerEntry {
                                             const world::Intersection& intersection);
 };
 
-/// Every planner, in the order help texts list them (icmp, pf, gap).
+/// Every planner, in the order help texts list them (icmp, pf, gap, plugin).
 std::span<const PlannerEntry> Planners();
 
 /// Names of the planners, in registry order.

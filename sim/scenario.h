@@ -41,7 +41,11 @@ struct PlannerSpec {
 
   template <class V>
   void VisitFields(V&& v) {
-    v(FieldInfo{"name", "", "planner that drives the ego", Range::Any(), {"icmp", "pf", "gap"}},
+    v(FieldInfo{"name",
+                "",
+                "planner that drives the ego",
+                Range::Any(),
+                {"icmp", "pf", "gap", "plugin"}},
       name);
     v.Section("icmp", "intended cooperative motion planner (paper section 3)", icmp);
     v.Section("gap", "gap-acceptance baseline", gap);

@@ -29,6 +29,23 @@ turnlab_folder_tests(planner LIBS turnlab_planner turnlab_planner_icmp)
 turnlab_folder_tests(planner/icmp LIBS turnlab_planner_icmp)
 turnlab_folder_tests(planner/baselines LIBS turnlab_planner_baselines)
 turnlab_folder_tests(sim LIBS turnlab_sim turnlab_logs)  # the run loop and what it writes
+# planner plug-ins (sim/planner_plugin.h), built against the plug-in SDK as a user builds one:
+# the example plug-in and four that must be refused
+set(turnlab_test_plugins window_planner ${TURNLAB_ROOT}/examples/planner_plugin/window_planner.cpp)
+foreach(name other_abi other_layout no_entry refusing)
+  list(APPEND turnlab_test_plugins ${name}_plugin ${CMAKE_CURRENT_SOURCE_DIR}/sim/plugins/${name}_plugin.cpp)
+endforeach()
+set(turnlab_test_plugin_files "")
+while(turnlab_test_plugins)
+  list(POP_FRONT turnlab_test_plugins name src)
+  add_library(test_${name} MODULE ${src})
+  target_link_libraries(test_${name} PRIVATE turnlab::planner)
+  set_target_properties(test_${name} PROPERTIES CXX_VISIBILITY_PRESET hidden PREFIX ""
+                        OUTPUT_NAME ${name} LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
+  add_dependencies(sim_planner_plugin_test test_${name})
+endwhile()
+target_compile_definitions(sim_planner_plugin_test
+                           PRIVATE TURNLAB_TEST_PLUGINS="${CMAKE_BINARY_DIR}/plugins")
 turnlab_folder_tests(eval LIBS turnlab_eval turnlab_logs)  # metrics as summary.json holds them
 turnlab_folder_tests(logs LIBS turnlab_logs)
 turnlab_folder_tests(study LIBS turnlab_study)
@@ -49,3 +66,8 @@ endif()
 
 # scripts/run-benchmarks.sh (make bench) on stand-in benchmark programs.
 add_test(NAME scripts_run_benchmarks COMMAND bash ${TURNLAB_ROOT}/tests/scripts/run_benchmarks_test.sh)
+
+# cmake --install and the plug-in SDK from the prefix alone (docs/plugins.md)
+add_test(NAME scripts_install COMMAND bash ${TURNLAB_ROOT}/tests/scripts/install_test.sh
+                                      ${TURNLAB_ROOT} ${CMAKE_BINARY_DIR})
+

@@ -33,13 +33,14 @@ TEST(PlannerRegistry, ScenarioChoicesAreTheRegisteredPlanners) {
   NameChoices choices;
   spec.VisitFields(choices);
   EXPECT_EQ(choices.names, PlannerNames());
-  EXPECT_EQ(PlannerNames(), (std::vector<std::string>{"icmp", "pf", "gap"}));
+  EXPECT_EQ(PlannerNames(), (std::vector<std::string>{"icmp", "pf", "gap", "plugin"}));
 }
 
 TEST(PlannerRegistry, EveryEntryMakesAPlannerForTheDefaultScenario) {
   const Scenario s = LoadEmbeddedScenario("default");
   const world::Intersection ix = MakeIntersection(s);
   for (const auto& entry : Planners()) {
+    if (entry.name == "plugin") continue;  // needs a loaded plug-in (planner_plugin_test.cpp)
     EXPECT_NE(MakePlanner(entry.name, s, ix), nullptr) << entry.name;
     EXPECT_FALSE(entry.doc.empty()) << entry.name;
   }
