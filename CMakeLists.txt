@@ -12,6 +12,7 @@ endif()
 option(TURNLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TURNLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TURNLAB_WERROR "Treat compiler warnings as errors" OFF)
+option(TURNLAB_BUILD_PYTHON "Build the Python module (pybind11, docs/python.md)" ON)
 
 # One interface target carries the project's warning flags (docs/design.md, "Code conventions").
 add_library(turnlab_warnings INTERFACE)
@@ -29,6 +30,22 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 find_package(PNG REQUIRED)
+if(TURNLAB_BUILD_PYTHON)
+  # Debian's interpreter, whose python3-numpy and pybind11 the module is built for
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 REQUIRED CONFIG)
+  # the modules link into the Python extension, a shared library; without interposition of
+  # their functions the compiler inlines as it does for the executable alone
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+# where cmake --install puts the package turnlab, under the prefix (Debian's layout:
+# /usr/lib/python3/dist-packages for the .deb)
+set(TURNLAB_PYTHON_PACKAGES_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+    "Python packages folder under the install prefix")
 
 # Includes are rooted at the top of the tree: #include "planner/icmp/bezier_path.h".
 set(TURNLAB_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
@@ -87,6 +104,9 @@ add_subdirectory(datasets)
 add_subdirectory(render)
 add_subdirectory(replay)
 add_subdirectory(app)
+if(TURNLAB_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(TURNLAB_BUILD_TESTS)
   enable_testing()

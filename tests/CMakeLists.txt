@@ -71,3 +71,11 @@ add_test(NAME scripts_run_benchmarks COMMAND bash ${TURNLAB_ROOT}/tests/scripts/
 add_test(NAME scripts_install COMMAND bash ${TURNLAB_ROOT}/tests/scripts/install_test.sh
                                       ${TURNLAB_ROOT} ${CMAKE_BINARY_DIR})
 
+# the Python module from the build tree, on the interpreter it was built for (docs/python.md)
+if(TURNLAB_BUILD_PYTHON)
+  add_test(NAME python_turnlab
+           COMMAND ${Python_EXECUTABLE} ${TURNLAB_ROOT}/tests/python/turnlab_test.py
+                   $<TARGET_FILE:turnlab> ${CMAKE_BINARY_DIR}/plugins)
+  set_tests_properties(python_turnlab PROPERTIES
+                       ENVIRONMENT PYTHONPATH=${CMAKE_BINARY_DIR}/python TIMEOUT 600)
+endif()

@@ -2,7 +2,8 @@
 # cmake --install into a temporary prefix, then, with the source and build trees hidden (a
 # private mount namespace lays an empty tmpfs over them), runs the two example blocks of
 # docs/plugins.md as they are written: the example plug-in built with find_package(turnlab), run
-# with --planner-lib and rendered; built with pkg-config and run in a study.
+# with --planner-lib and rendered; built with pkg-config and run in a study; then the installed
+# Python module runs and renders.
 # Usage: install_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$(realpath "$1")
@@ -42,7 +43,17 @@ test -s "$tmp/a/window/run/video.mp4"
 (cd "$tmp/b" && bash -euo pipefail "$tmp/pkg-config.sh")
 grep -q ',plugin,' "$tmp/b/window_vs_gap/results.csv"
 if grep -q ',error,' "$tmp/b/window_vs_gap/results.csv"; then exit 1; fi
-echo "docs/plugins.md examples ran from the prefix alone"
+# the Python module from the prefix: a run, and its video through the installed binary
+packages=$(echo "$PREFIX"/lib*/python3/dist-packages)
+if [ -d "$packages/turnlab" ]; then  # built with TURNLAB_BUILD_PYTHON
+(cd "$tmp" && PYTHONPATH=$packages /usr/bin/python3 -c "
+import turnlab
+run = turnlab.run('embedded:low_flow', planner='gap', out='pyrun')
+assert run.status == 'completed', run.summary['message']
+turnlab.render('pyrun', 'pyrun/video.mp4', size='320x180', fps=5)")
+test -s "$tmp/pyrun/video.mp4"
+fi
+echo "docs/plugins.md examples and the Python module ran from the prefix alone"
 INNER
 
 hide="mount -t tmpfs tmpfs '$src'"
