@@ -49,6 +49,7 @@ struct StudyFlags {
   bool keep_logs = false;
   bool figures = true;
   std::string planner_lib;  // the planner "plugin" of the study's planners (docs/plugins.md)
+  std::string dask;         // a Dask scheduler's address: the runs go there (docs/cluster.md)
 };
 
 struct MergeFlags {
@@ -362,7 +363,71 @@ void PrepareFolder(const fs::path& out, const study::StudySpec& spec) {
   }
 }
 
+// The shard of a Slurm job array's task (SLURM_ARRAY_TASK_ID among SLURM_ARRAY_TASK_COUNT tasks
+// from SLURM_ARRAY_TASK_MIN, docs/cluster.md) when --shard is not given; "" outside one.
+std::string SlurmShard() {
+  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+  if (id == nullptr || count == nullptr) return "";
+  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
+  const auto number = [](const char* name, const char* text) {
+    char* end = nullptr;
+    const long v = std::strtol(text, &end, 10);
+    if (end == text || *end != '\0' || v < 0 || v > 1000000) {
+      throw BadInput(std::string(name) + "=" + text + ": expected a whole number");
+    }
+    return static_cast<int>(v);
+  };
+  const int i = number("SLURM_ARRAY_TASK_ID", id) -
+                (min != nullptr ? number("SLURM_ARRAY_TASK_MIN", min) : 0) + 1;
+  const std::string shard =
+      std::to_string(i) + "/" + std::to_string(number("SLURM_ARRAY_TASK_COUNT", count));
+  std::printf("study: shard %s from SLURM_ARRAY_TASK_ID\n", shard.c_str());
+  ParseShard(shard);  // within 1..N, else bad input naming it
+  return shard;
+}
+
+// `--dask ADDRESS`: the study runs on that Dask cluster through the Python module
+// (python/turnlab/study.py), which this binary's build or install carries.
+int RunStudyOnDask(const StudyFlags& f, const std::string& shard) {
+  if (!f.planner_lib.empty()) throw BadInput("--planner-lib: not available with --dask");
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  std::string pythonpath;
+  for (const fs::path dir :
+       {exe.parent_path() / TURNLAB_PYTHON_INSTALL_DIR, fs::path(TURNLAB_PYTHON_BUILD_DIR)}) {
+    if (fs::exists(dir / "turnlab" / "study.py", ec)) {
+      pythonpath = dir.lexically_normal().string();
+      break;
+    }
+  }
+  if (pythonpath.empty()) {
+    throw RunError("--dask needs the Python module turnlab, found neither installed nor built");
+  }
+  if (const char* old = std::getenv("PYTHONPATH"); old != nullptr && *old != '\0') {
+    pythonpath += ":" + std::string(old);
+  }
+  setenv("PYTHONPATH", pythonpath.c_str(), 1);
+  if (!exe.empty()) setenv("TURNLAB_BINARY", exe.c_str(), 1);  // the merge runs this binary
+  std::vector<std::string> argv = {fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3",
+                                   "-m",
+                                   "turnlab.study",
+                                   f.study,
+                                   "--dask",
+                                   f.dask};
+  if (!f.out.empty()) argv.insert(argv.end(), {"--out", f.out});
+  if (!shard.empty()) argv.insert(argv.end(), {"--shard", shard});
+  if (f.keep_logs) argv.push_back("--keep-logs");
+  if (!f.figures) argv.push_back("--no-figures");
+  if (f.track) argv.push_back("--track");
+  std::fflush(stdout);
+  const int code = RunProgram(argv);
+  return code < 0 ? kExitRunError : code;
+}
+
 int RunStudy(const StudyFlags& f) {
+  const std::string shard = f.shard.empty() ? SlurmShard() : f.shard;
+  if (!f.dask.empty()) return RunStudyOnDask(f, shard);
   if (!f.planner_lib.empty())
     sim::LoadPlannerPlugin(f.planner_lib);  // the run processes inherit it
   const study::StudySpec spec = study::LoadStudyFile(f.study);
@@ -375,8 +440,8 @@ int RunStudy(const StudyFlags& f) {
     for (auto& r : runs) r.resolved.simulation.check_drivability = true;
   }
   const std::size_t total = runs.size();
-  if (!f.shard.empty()) {
-    const auto [i, n] = ParseShard(f.shard);
+  if (!shard.empty()) {
+    const auto [i, n] = ParseShard(shard);
     runs = study::ShardOf(std::move(runs), i, n);
   }
   const fs::path out = !f.out.empty() ? fs::path(f.out)
@@ -391,8 +456,7 @@ int RunStudy(const StudyFlags& f) {
       f.jobs > 0 ? f.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
   std::printf("study %s: %zu runs (%zu scenarios x %zu planners%s), %zu to run, %d jobs\n",
               spec.name.c_str(), runs.size(), total / spec.planners.size(), spec.planners.size(),
-              f.shard.empty() ? "" : (", shard " + f.shard + " of them").c_str(), pending.size(),
-              jobs);
+              shard.empty() ? "" : (", shard " + shard + " of them").c_str(), pending.size(), jobs);
   (void)planner::DefaultConflictModels();  // loaded once, shared by the run processes
   Progress progress(static_cast<int>(runs.size()), static_cast<int>(runs.size() - pending.size()));
   const auto start = std::chrono::steady_clock::now();
@@ -465,6 +529,8 @@ void AddStudyLikeCommand(CLI::App& app, Action& action, bool track) {
   study->add_flag("--keep-logs", flags->keep_logs, "Write every run's logs into runs/<run id>/");
   study->add_option("--planner-lib", flags->planner_lib,
                     "Planner plug-in (docs/plugins.md), the study's planner plugin");
+  study->add_option("--dask", flags->dask,
+                    "Run on the Dask cluster of this scheduler address (docs/cluster.md)");
   study->add_flag("!--no-figures", flags->figures, "Skip the matplotlib figures");
 
   auto merge = std::make_shared<MergeFlags>();

@@ -7,6 +7,7 @@
 
 #include <condition_variable>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -24,6 +25,7 @@
 #include "sim/planner_plugin.h"
 #include "sim/scenario_loader.h"
 #include "sim/simulation.h"
+#include "study/study.h"
 
 namespace py = pybind11;
 
@@ -292,6 +294,61 @@ void WriteRun(const Run& run, const std::string& dir) {
   logs::WriteRunOutputs(run.log, dir);
 }
 
+// A study's runs for turnlab.study (python/turnlab/study.py): expanded once per process (a Dask
+// worker keeps it), each run then simulated and turned into the record a local study writes.
+class StudyPlan {
+ public:
+  StudyPlan(const std::string& text, const std::string& source, const std::string& base_dir,
+            bool track)
+      : spec_(study::LoadStudyText(text, source, base_dir)), runs_(study::ExpandStudy(spec_)) {
+    if (track) {  // every plan checked by both vehicle models, as turnlab track does
+      for (auto& r : runs_) r.resolved.simulation.check_drivability = true;
+    }
+  }
+  std::vector<std::string> ids() const {
+    std::vector<std::string> out;
+    for (const auto& r : runs_) out.push_back(r.id);
+    return out;
+  }
+  const std::string& name() const { return spec_.name; }
+  const std::string& text() const { return spec_.text; }
+  // Whether run `i` is the study's figure case, whose logs go to the study's case/ folder.
+  bool IsCase(std::size_t i) const {
+    const auto& fc = spec_.figure_case;
+    const study::StudyRun& r = runs_.at(i);
+    return !fc.planner.empty() && r.cell == fc.cell && r.scenario == fc.scenario &&
+           r.planner == fc.planner && r.point == 0;
+  }
+  // Simulates run `i`: its record (RecordJson) and, when `with_files`, its run folder's files.
+  std::pair<std::string, std::optional<std::map<std::string, std::string>>> Run(std::size_t i,
+                                                                                bool with_files) {
+    const study::StudyRun& run = runs_.at(i);
+    study::RunRecord record;
+    std::optional<std::map<std::string, std::string>> files;
+    try {
+      const sim::RunLog log = sim::RunScenario(run.resolved);
+      record = study::MakeRunRecord(run, log);
+      if (with_files) {
+        files = std::map<std::string, std::string>{
+            {"scene.json", logs::SceneJson(run.resolved)},
+            {"scenario.yaml", sim::SaveScenarioYaml(log.scenario)},
+            {"tracks.csv", logs::TracksCsv(log)},
+            {"ego.csv", logs::EgoCsv(log)},
+            {"drivers.csv", logs::DriversCsv(log)},
+            {"plans.jsonl", logs::PlansJsonl(log)},
+            {"summary.json", logs::SummaryJson(log)}};
+      }
+    } catch (const std::exception& e) {
+      record = study::FailedRunRecord(run, e.what());
+    }
+    return {study::RecordJson(record), std::move(files)};
+  }
+
+ private:
+  study::StudySpec spec_;
+  std::vector<study::StudyRun> runs_;
+};
+
 }  // namespace
 }  // namespace turnlab::python
 
@@ -457,6 +514,16 @@ PYBIND11_MODULE(_turnlab, m) {
         return eval::MetricsJson(eval::ComputeMetrics(logs::ReadRunFolder(dir)));
       },
       py::arg("dir"));
+
+  py::class_<StudyPlan>(m, "StudyPlan")
+      .def(py::init<std::string, std::string, std::string, bool>(), py::arg("text"),
+           py::arg("source"), py::arg("base_dir"), py::arg("track") = false)
+      .def_property_readonly("ids", &StudyPlan::ids)
+      .def_property_readonly("name", &StudyPlan::name)
+      .def_property_readonly("text", &StudyPlan::text)
+      .def("is_case", &StudyPlan::IsCase, py::arg("index"))
+      .def("run", &StudyPlan::Run, py::arg("index"), py::arg("with_files") = false,
+           py::call_guard<py::gil_scoped_release>());
 
   py::class_<Stepper>(m, "Stepper")
       .def(py::init<sim::Scenario>(), py::arg("scenario"))

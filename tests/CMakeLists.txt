@@ -76,6 +76,10 @@ if(TURNLAB_BUILD_PYTHON)
   add_test(NAME python_turnlab
            COMMAND ${Python_EXECUTABLE} ${TURNLAB_ROOT}/tests/python/turnlab_test.py
                    $<TARGET_FILE:turnlab> ${CMAKE_BINARY_DIR}/plugins)
-  set_tests_properties(python_turnlab PROPERTIES
+  # a real Dask scheduler and two workers on 127.0.0.1 (docs/cluster.md)
+  add_test(NAME python_dask_study
+           COMMAND ${Python_EXECUTABLE} ${TURNLAB_ROOT}/tests/python/dask_study_test.py
+                   $<TARGET_FILE:turnlab>)
+  set_tests_properties(python_turnlab python_dask_study PROPERTIES
                        ENVIRONMENT PYTHONPATH=${CMAKE_BINARY_DIR}/python TIMEOUT 600)
 endif()

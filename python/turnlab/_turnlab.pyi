@@ -79,6 +79,14 @@ class Run:
     texts: dict[str, str]
     def write(self, dir: str) -> None: ...
 
+class StudyPlan:
+    ids: list[str]
+    name: str
+    text: str
+    def __init__(self, text: str, source: str, base_dir: str, track: bool = False) -> None: ...
+    def is_case(self, index: int) -> bool: ...
+    def run(self, index: int, with_files: bool = False) -> tuple[str, dict[str, str] | None]: ...
+
 class Stepper:
     finished: bool
     context: Context
