@@ -53,6 +53,7 @@ install(DIRECTORY ${TURNLAB_ASSETS_DIR}/scenarios ${TURNLAB_ASSETS_DIR}/studies
         DESTINATION ${CMAKE_INSTALL_DATADIR}/turnlab)
 install(DIRECTORY ${TURNLAB_ROOT}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/turnlab/examples)
 install(FILES ${TURNLAB_ROOT}/README.md ${TURNLAB_ROOT}/docs/plugins.md
+              ${TURNLAB_ROOT}/docs/python.md ${TURNLAB_ROOT}/docs/cluster.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # make package: a .deb of the same files, for /usr
@@ -66,4 +67,11 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the shared libraries' packages, from dpkg-shlibdeps
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core, libosmesa6, ffmpeg")  # loaded or run
+if(TURNLAB_BUILD_PYTHON)  # the module is built for one interpreter version
+  math(EXPR next_minor "${Python_VERSION_MINOR} + 1")
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS
+         ", python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}~)"
+         ", python3 (<< ${Python_VERSION_MAJOR}.${next_minor}), python3-numpy")
+  set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-distributed, python3-matplotlib")  # Dask, figures
+endif()
 include(CPack)

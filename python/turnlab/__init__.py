@@ -5,15 +5,14 @@ car, checks, metrics and files as the ``turnlab`` command line. See docs/python.
 """
 from __future__ import annotations
 
+import functools
 import io
 import json
 import os
 import shutil
 import subprocess
 import warnings
-from typing import Any, Mapping
-
-import numpy as np
+from typing import TYPE_CHECKING, Any, Mapping
 
 from . import _turnlab
 from ._turnlab import (  # noqa: F401  (the public types)
@@ -26,6 +25,9 @@ from ._turnlab import (  # noqa: F401  (the public types)
     Snapshot,
     VehicleState,
 )
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = [
     "Context", "Env", "InputError", "OncomingLane", "OncomingVehicle", "Plan", "Planner", "Run",
@@ -102,6 +104,8 @@ class Scenario:
 
 def _table(csv_text: str) -> np.ndarray:
     """A CSV file's text as a numpy structured array, one field per column."""
+    import numpy as np  # on first use: `import turnlab` stays quick without it
+
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a header without rows is an empty table
         return np.genfromtxt(io.StringIO(csv_text), delimiter=",", names=True, dtype=None,
@@ -117,10 +121,23 @@ class Run:
         self._core = core
         self.texts: dict[str, str] = core.texts  # file name -> content, as written
         self.summary: dict = json.loads(self.texts["summary.json"])
-        self.ego = _table(self.texts["ego.csv"])
-        self.tracks = _table(self.texts["tracks.csv"])
-        self.drivers = _table(self.texts["drivers.csv"])
-        self.plans = [json.loads(line) for line in self.texts["plans.jsonl"].splitlines() if line]
+
+    # the logs are parsed on first use: a run whose logs are not read costs no parsing
+    @functools.cached_property
+    def ego(self) -> np.ndarray:
+        return _table(self.texts["ego.csv"])
+
+    @functools.cached_property
+    def tracks(self) -> np.ndarray:
+        return _table(self.texts["tracks.csv"])
+
+    @functools.cached_property
+    def drivers(self) -> np.ndarray:
+        return _table(self.texts["drivers.csv"])
+
+    @functools.cached_property
+    def plans(self) -> list[dict]:
+        return [json.loads(line) for line in self.texts["plans.jsonl"].splitlines() if line]
 
     @property
     def status(self) -> str:
