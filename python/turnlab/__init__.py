@@ -115,7 +115,8 @@ def _table(csv_text: str) -> np.ndarray:
 class Run:
     """The outcome of one run: ``summary`` (summary.json as a dict), ``ego``, ``tracks`` and
     ``drivers`` (the CSV files as numpy structured arrays), ``plans`` (plans.jsonl, one dict per
-    planning cycle); ``write(dir)`` writes the run folder the command line writes."""
+    planning cycle) and ``plan_table`` (its scalar fields as a numpy structured array);
+    ``write(dir)`` writes the run folder the command line writes."""
 
     def __init__(self, core: Any) -> None:
         self._core = core
@@ -138,6 +139,24 @@ class Run:
     @functools.cached_property
     def plans(self) -> list[dict]:
         return [json.loads(line) for line in self.texts["plans.jsonl"].splitlines() if line]
+
+    @functools.cached_property
+    def plan_table(self) -> np.ndarray:
+        """The planning cycles as a numpy structured array: one row per cycle, one field per
+        number, flag or string of its plans.jsonl record (t, decision, solve_time_ms, ...)."""
+        import numpy as np
+
+        rows = self.plans
+        keys = [k for k, v in (rows[0].items() if rows else ())
+                if isinstance(v, (int, float, str, bool)) or v is None]
+        columns = []
+        for k in keys:
+            values = [r.get(k) for r in rows]
+            if all(isinstance(v, str) for v in values):
+                columns.append(np.array(values, dtype=str))
+            else:
+                columns.append(np.array([np.nan if v is None else v for v in values]))
+        return np.rec.fromarrays(columns, names=keys) if keys else np.zeros(0)
 
     @property
     def status(self) -> str:

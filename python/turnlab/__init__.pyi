@@ -32,6 +32,7 @@ class Run:
     tracks: np.ndarray
     drivers: np.ndarray
     plans: list[dict[str, Any]]
+    plan_table: np.ndarray
     @property
     def status(self) -> str: ...
     @property

@@ -61,6 +61,10 @@ class TurnlabModule(unittest.TestCase):
         self.assertGreater(run.metrics["travel_time_s"], 0)
         self.assertTrue(np.all(np.diff(run.ego["t"]) > 0))
         self.assertIn("go", {p["decision"] for p in run.plans})
+        table = run.plan_table
+        self.assertEqual(len(table), len(run.plans))
+        self.assertEqual(list(table["t"]), [p["t"] for p in run.plans])
+        self.assertEqual(set(table["decision"]), {"go", "yield"})
         p = cli("score", out, "--json")
         self.assertEqual(p.returncode, 0, p.stderr)
         rescored = json.loads(p.stdout)
