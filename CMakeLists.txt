@@ -36,7 +36,12 @@ if(TURNLAB_BUILD_PYTHON)
     set(Python_EXECUTABLE /usr/bin/python3)
   endif()
   find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
-  find_package(pybind11 2.6 REQUIRED CONFIG)
+  find_package(pybind11 2.6 CONFIG)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "pybind11 not found: run scripts/install-deps.sh (Debian's pybind11-dev), "
+                        "or configure with -DTURNLAB_BUILD_PYTHON=OFF to build without the Python "
+                        "module")
+  endif()
   # the modules link into the Python extension, a shared library; without interposition of
   # their functions the compiler inlines as it does for the executable alone
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)

@@ -166,6 +166,16 @@ class DaskStudy(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("SLURM_ARRAY_TASK_ID=x: expected a whole number", p.stderr)
 
+    def test_5_without_a_client_the_study_runs_in_this_process(self):
+        out, cli_out = os.path.join(self.dir, "inproc"), os.path.join(self.dir, "cli_shard")
+        turnlab.study.run(self.study, out=out, shard="2/4", figures=False)
+        p = subprocess.run([CLI, "study", self.study, "--out", cli_out, "--shard", "2/4",
+                            "--no-figures"], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(len(os.listdir(os.path.join(out, "runs"))), 5)
+        self.assertEqual(read(os.path.join(out, "results.csv")),
+                         read(os.path.join(cli_out, "results.csv")))
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
