@@ -10,7 +10,7 @@ set(TURNLAB_SDK_HEADERS
     common/trajectory.h common/vec2.h common/vehicle_state.h planner/planner.h planner/plugin.h
     planner/rejection.h vehicles/vehicle_params.h world/intersection.h)
 set(TURNLAB_SDK_SOURCES
-    common/format.cpp common/path.cpp common/trajectory.cpp planner/rejection.cpp
+    common/format.cpp common/path.cpp common/trajectory.cpp planner/planner.cpp planner/rejection.cpp
     vehicles/vehicle_params.cpp world/intersection.cpp)
 list(TRANSFORM TURNLAB_SDK_SOURCES PREPEND ${TURNLAB_ROOT}/)
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "planner/plugin.h"
 
@@ -48,7 +49,10 @@ class WindowPlanner : public turnlab::planner::Planner {
     PlanResult result;
     result.decision = go_ ? PlanDecision::kGo : PlanDecision::kYield;
     result.trajectory = go_ ? std::move(go) : Profile(snapshot.t, v, hold);
-    result.message = committed_ ? "committed" : go_ ? "window open" : "waiting for a window";
+    result.message = std::string(turnlab::planner::ToString(result.decision)) + ": " +
+                     (committed_ ? "committed"
+                      : go_      ? "window open"
+                                 : "waiting for a window");
     return result;
   }
 

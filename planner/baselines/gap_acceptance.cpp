@@ -8,8 +8,6 @@
 
 namespace turnlab::planner {
 
-std::string_view ToString(PlanDecision d) { return d == PlanDecision::kGo ? "go" : "yield"; }
-
 GapAcceptancePlanner::GapAcceptancePlanner(const world::Intersection& intersection,
                                            const GapAcceptanceOptions& options)
     : intersection_(intersection), options_(options) {}
