@@ -2,7 +2,7 @@
 # _turnlab (pybind11), assembled in <build>/python/turnlab/ so that PYTHONPATH=<build>/python
 # imports it from the build tree, and installed for the interpreter it was built for.
 pybind11_add_module(_turnlab MODULE module.cpp)
-target_link_libraries(_turnlab PRIVATE turnlab_study turnlab_logs turnlab_warnings)
+target_link_libraries(_turnlab PRIVATE turnlab_study turnlab_logs yaml-cpp turnlab_warnings)
 target_compile_definitions(_turnlab PRIVATE TURNLAB_BUILD_BINARY="$<TARGET_FILE:turnlab>")
 set(package_dir ${CMAKE_BINARY_DIR}/python/turnlab)
 set_target_properties(_turnlab PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})

@@ -4,6 +4,7 @@
 #include <pybind11/functional.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <yaml-cpp/yaml.h>
 
 #include <condition_variable>
 #include <filesystem>
@@ -152,6 +153,49 @@ sim::Scenario LoadScenario(const std::string& argument) {
   if (argument.rfind(kPrefix, 0) == 0)
     return sim::LoadEmbeddedScenario(argument.substr(kPrefix.size()));
   return sim::LoadScenarioFile(argument);
+}
+
+// A YAML node as Python: a dict, a list, or a scalar read as int, float, bool or string.
+py::object ToPython(const YAML::Node& node) {
+  if (node.IsMap()) {
+    py::dict d;
+    for (const auto& kv : node) d[py::str(kv.first.as<std::string>())] = ToPython(kv.second);
+    return d;
+  }
+  if (node.IsSequence()) {
+    py::list l;
+    for (const auto& item : node) l.append(ToPython(item));
+    return l;
+  }
+  if (!node.IsScalar()) return py::none();
+  const std::string text = node.Scalar();
+  if (node.Tag() != "!") {  // plain (unquoted) scalars may be numbers or flags
+    long long i = 0;
+    double x = 0.0;
+    bool b = false;
+    if (YAML::convert<long long>::decode(node, i)) return py::int_(i);
+    if (YAML::convert<double>::decode(node, x)) return py::float_(x);
+    if (YAML::convert<bool>::decode(node, b)) return py::bool_(b);
+  }
+  return py::str(text);
+}
+
+// The value at the dotted path `path` of the scenario (as its scenario.yaml holds it); throws
+// InputError naming the path for one that names no field or section.
+py::object ScenarioGet(const sim::Scenario& scenario, const std::string& path) {
+  YAML::Node node = YAML::Load(sim::SaveScenarioYaml(scenario));
+  std::string walked;
+  for (std::size_t start = 0; start <= path.size();) {
+    const std::size_t dot = std::min(path.find('.', start), path.size());
+    const std::string key = path.substr(start, dot - start);
+    walked += (walked.empty() ? "" : ".") + key;
+    if (!node.IsMap() || !node[key]) {
+      throw InputError("get(" + path + "): " + walked + ": no such field");
+    }
+    node = node[key];
+    start = dot + 1;
+  }
+  return ToPython(node);
 }
 
 // Checks that the scenario's planner can be made (its options, a user's models): InputError.
@@ -477,7 +521,8 @@ PYBIND11_MODULE(_turnlab, m) {
       .def_readonly("duration_s", &sim::Scenario::duration_s)
       .def_readonly("source", &sim::Scenario::source)
       .def_property_readonly("planner", [](const sim::Scenario& s) { return s.planner.name; })
-      .def("yaml", &sim::SaveScenarioYaml);
+      .def("yaml", &sim::SaveScenarioYaml)
+      .def("get", &ScenarioGet, py::arg("path"));
   m.def("load_scenario", &LoadScenario, py::arg("path"));
   m.def("scenario_from_yaml", &sim::LoadScenarioText, py::arg("yaml"), py::arg("source"));
   m.def("overlay", &sim::OverlayScenarioText, py::arg("base"), py::arg("yaml"), py::arg("source"));

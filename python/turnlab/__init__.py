@@ -71,6 +71,11 @@ class Scenario:
         self._s = _turnlab.overlay(self._s, json.dumps(nested), source)  # JSON is YAML
         return self
 
+    def get(self, path: str) -> Any:
+        """The value of the field (or the section, as a dict) at the dotted ``path``, as the
+        scenario's YAML holds it; raises :class:`InputError` for a path that names no field."""
+        return self._s.get(path)
+
     def copy(self) -> "Scenario":
         """An independent copy."""
         s = Scenario.__new__(Scenario)

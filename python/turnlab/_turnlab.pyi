@@ -74,6 +74,7 @@ class Scenario:
     source: str
     planner: str
     def yaml(self) -> str: ...
+    def get(self, path: str) -> object: ...
 
 class Run:
     texts: dict[str, str]

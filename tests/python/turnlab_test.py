@@ -81,6 +81,10 @@ class TurnlabModule(unittest.TestCase):
         s = turnlab.Scenario("embedded:low_flow").set({"seed": 7, "traffic.flow_rate_vph": 500})
         self.assertEqual((s.name, s.seed), ("low_flow", 7))
         self.assertIn("flow_rate_vph: 500", s.yaml())
+        self.assertEqual((s.get("traffic.flow_rate_vph"), s.get("planner.name")), (500, "icmp"))
+        self.assertEqual(s.get("traffic")["idm"]["desired_speed_mps"], 13.9)
+        with self.assertRaisesRegex(turnlab.InputError, r"get\(traffic.rate\): traffic.rate: no such"):
+            s.get("traffic.rate")
         with self.assertRaises(turnlab.InputError) as bad:
             s.set("intersection.lane_width_m", -3.5)
         yaml = os.path.join(self.dir, "bad.yaml")
