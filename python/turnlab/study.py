@@ -135,10 +135,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-figures", action="store_true")
     parser.add_argument("--track", action="store_true")
     a = parser.parse_args(argv)
+    text = os.environ.get("TURNLAB_DASK_TIMEOUT", "30")  # [s] to reach the scheduler
+    try:
+        timeout = float(text)
+    except ValueError:
+        timeout = -1.0
+    if not timeout > 0:
+        print(f"error: TURNLAB_DASK_TIMEOUT={text}: expected seconds > 0", file=sys.stderr)
+        return 2
     try:
         from distributed import Client
 
-        timeout = float(os.environ.get("TURNLAB_DASK_TIMEOUT", "30"))  # [s] to reach the scheduler
         with Client(a.dask, timeout=timeout) as client:
             run(a.study, client=client, out=a.out, shard=a.shard, keep_logs=a.keep_logs,
                 figures=not a.no_figures, track=a.track)
