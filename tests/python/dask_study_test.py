@@ -56,7 +56,7 @@ class DaskStudy(unittest.TestCase):
         with open(cls.study, "w") as f:
             f.write(STUDY)
         local = subprocess.run([CLI, "study", cls.study, "--out", os.path.join(cls.dir, "local"),
-                                "--jobs", "2", "--no-figures"], capture_output=True, text=True)
+                                "--jobs", "2"], capture_output=True, text=True)
         assert local.returncode == 0, local.stdout + local.stderr
         env = dict(os.environ, PYTHONPATH=os.environ["PYTHONPATH"])
         sched_file = os.path.join(cls.dir, "scheduler.json")
@@ -98,9 +98,8 @@ class DaskStudy(unittest.TestCase):
 
     def test_1_worker_killed_mid_study_loses_nothing_and_results_match_the_local_study(self):
         out = os.path.join(self.dir, "dask")
-        study = subprocess.Popen([CLI, "study", self.study, "--dask", self.address, "--out", out,
-                                  "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                 text=True)
+        study = subprocess.Popen([CLI, "study", self.study, "--dask", self.address, "--out", out],
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         runs = os.path.join(out, "runs")
         deadline = time.time() + 120
         while time.time() < deadline and (not os.path.isdir(runs) or len(os.listdir(runs)) < 3):
@@ -114,6 +113,11 @@ class DaskStudy(unittest.TestCase):
         self.assertEqual(len(self.client.scheduler_info()["workers"]), 1)
         self.assertEqual(len([f for f in os.listdir(runs) if f.endswith(".json")]), 20)
         self.assertSameStudy(out)
+        # the figures but fig. 16, which plots the planners' wall times
+        for name in ("fig12_case_cooperation.png", "fig13_pet.png", "fig14_travel_time.png",
+                     "fig15_jerk.png"):
+            self.assertEqual(read(os.path.join(self.dir, "local", "figures", name)),
+                             read(os.path.join(out, "figures", name)), name)
 
     def test_2_python_api_resumes_a_study(self):
         out = os.path.join(self.dir, "dask")
