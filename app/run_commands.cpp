@@ -13,6 +13,7 @@
 #include "common/atomic_file.h"
 #include "eval/metrics.h"
 #include "logs/outputs.h"
+#include "planner/path_speed_profile.h"
 #include "sim/embedded_scenarios.h"
 #include "sim/planner_plugin.h"
 #include "sim/scenario_loader.h"
@@ -113,6 +114,40 @@ int RunAndWrite(const sim::Scenario& scenario, const std::filesystem::path& out,
   return std::max(code, RenderRunFolder(out, render));
 }
 
+// `turnlab free-flow`: the scenario with no oncoming traffic; the least time from the ego's start
+// to the exit line along the nominal turn (planner/path_speed_profile.h, MinimumTime: v_max,
+// a_lat,max, a_max and a_min of planner.icmp.speed.limits, no jerk bound), then each shipped
+// planner's travel time and its ratio to that least time.
+int FreeFlow(sim::Scenario scenario) {
+  scenario.traffic.flow_rate_vph = 0.0;
+  scenario.traffic.vehicles.clear();
+  const world::Intersection x = sim::MakeIntersection(scenario);
+  const planner::SpeedLimits& lim = scenario.planner.icmp.speed.limits;
+  const double start_s = x.ego_stop_line_s() - scenario.ego.distance_to_stop_line_m;
+  const double t_min =
+      planner::MinimumTime(x.nominal_path(), start_s, x.exit_line_s(), scenario.ego.speed_mps,
+                           {lim.v_max, lim.a_lat_max, lim.a_max, -lim.a_min});
+  std::printf(
+      "free flow of \"%s\": %.1f m from the start to the exit line at %.1f m/s\n"
+      "  least time %.2f s (v <= %g m/s, a_lat <= %g m/s^2, a in [%g, %g] m/s^2, no jerk bound)\n",
+      scenario.name.c_str(), x.exit_line_s() - start_s, scenario.ego.speed_mps, t_min, lim.v_max,
+      lim.a_lat_max, lim.a_min, lim.a_max);
+  int code = kExitOk;
+  for (const char* name : {"icmp", "pf", "gap"}) {
+    sim::Scenario s = scenario;
+    s.planner.name = name;
+    const sim::RunLog log = sim::RunScenario(s);
+    if (log.travel_time < 0.0) {
+      std::printf("  %-5s did not cross (%s)\n", name, log.message.c_str());
+      code = kExitRunError;
+      continue;
+    }
+    std::printf("  %-5s %.2f s, %.3f x the least time\n", name, log.travel_time,
+                log.travel_time / t_min);
+  }
+  return code;
+}
+
 }  // namespace
 
 void AddRunCommands(CLI::App& app, Action& action) {
@@ -176,6 +211,17 @@ void AddRunCommands(CLI::App& app, Action& action) {
           demo_out->c_str());
       return code;
     };
+  });
+
+  auto free_flow_path = std::make_shared<std::string>("embedded:default");
+  CLI::App* free_flow = app.add_subcommand(
+      "free-flow",
+      "The ego's turn on an empty road: the least time under the ICMP's speed limits, and each "
+      "planner's travel time against it");
+  free_flow->add_option("scenario", *free_flow_path, "Scenario file (YAML) or embedded:NAME")
+      ->capture_default_str();
+  free_flow->callback([&action, free_flow_path] {
+    action = [free_flow_path] { return FreeFlow(LoadScenarioArgument(*free_flow_path)); };
   });
 
   CLI::App* reference = app.add_subcommand(

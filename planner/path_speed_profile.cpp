@@ -85,4 +85,27 @@ Trajectory FastestAlongPath(const Path& path, double s0, double v0, const PathSp
   return traj;
 }
 
+double MinimumTime(const Path& path, double s0, double s1, double v0,
+                   const PathSpeedLimits& limits) {
+  constexpr double kDs = 0.05;  // [m]
+  const int n = std::max(1, static_cast<int>(std::ceil((s1 - s0) / kDs)));
+  const double ds = (s1 - s0) / n;
+  std::vector<double> v(n + 1);
+  for (int i = 0; i <= n; ++i) {
+    const double kappa = std::abs(path.CurvatureAt(s0 + i * ds));
+    v[i] = kappa > 1e-9 ? std::min(limits.max_speed, std::sqrt(limits.max_lateral_accel / kappa))
+                        : limits.max_speed;
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0 * limits.decel * ds));
+  }
+  v[0] = std::min(v[0], std::max(v0, 0.0));
+  double t = 0.0;
+  for (int i = 0; i < n; ++i) {
+    v[i + 1] = std::min(v[i + 1], std::sqrt(v[i] * v[i] + 2.0 * limits.accel * ds));
+    t += 2.0 * ds / std::max(v[i] + v[i + 1], 1e-9);
+  }
+  return t;
+}
+
 }  // namespace turnlab::planner

@@ -24,4 +24,10 @@ Trajectory FastestAlongPath(const Path& path, double s0, double v0, const PathSp
                             double t0, double horizon, std::optional<double> stop_s = {},
                             double dt = 0.1);
 
+/// The least time [s] to drive `path` from station s0 at speed v0 to station s1 (s1 > s0) under
+/// the limits, by the forward-backward pass without jerk bounds: the lower bound of every
+/// planner's free-flow time on that stretch (`turnlab free-flow` prints it).
+double MinimumTime(const Path& path, double s0, double s1, double v0,
+                   const PathSpeedLimits& limits);
+
 }  // namespace turnlab::planner

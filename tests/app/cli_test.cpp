@@ -41,11 +41,23 @@ class CliTest : public ::testing::Test {
 };
 
 TEST_F(CliTest, HelpOnEverySubcommandExitsZero) {
-  for (const char* sub : {"", "run", "validate", "demo", "scenario-reference"}) {
+  for (const char* sub : {"", "run", "validate", "demo", "free-flow", "scenario-reference"}) {
     const Result r = Cli(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub << ": " << r.output;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub;
   }
+}
+
+TEST_F(CliTest, FreeFlowPrintsTheLeastTimeAndEachPlannersRatio) {
+  const Result r = Cli("free-flow embedded:default");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // 60.5 m from 8 m/s under v <= 15, a_lat <= 3, a in [-3, 2]: 7.54 s
+  EXPECT_NE(r.output.find("least time 7.54 s"), std::string::npos) << r.output;
+  for (const char* planner : {"icmp ", "pf ", "gap "}) {
+    EXPECT_NE(r.output.find(std::string("  ") + planner), std::string::npos) << r.output;
+  }
+  EXPECT_NE(r.output.find("x the least time"), std::string::npos) << r.output;
+  EXPECT_EQ(Cli("free-flow /nonexistent.yaml").exit_code, 2);
 }
 
 TEST_F(CliTest, ShippedScenariosValidate) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace turnlab::planner {
 namespace {
@@ -44,6 +45,27 @@ TEST(FastestAlongPath, AcceleratesAtTheLimitAndStopsAtTheStopStation) {
   const Trajectory hard = FastestAlongPath(Straight(300.0), 0.0, 8.0, limits, 0.0, 10.0, 8.0);
   EXPECT_NEAR(hard.points.back().s, 8.0, 0.05);
   EXPECT_LE(MaxDecel(hard), 4.0 + 0.05);
+}
+
+TEST(MinimumTime, MatchesTheClosedFormOnAStraight) {
+  // 2 m/s from rest to 10 m/s takes 5 s and 25 m; 75 m more at 10 m/s, 7.5 s
+  const PathSpeedLimits limits{10.0, 3.0, 2.0, 3.0};
+  EXPECT_NEAR(MinimumTime(Straight(200.0), 0.0, 100.0, 0.0, limits), 12.5, 0.01);
+  // a stretch that ends before the top speed: t = sqrt(2 L / a)
+  EXPECT_NEAR(MinimumTime(Straight(200.0), 50.0, 59.0, 0.0, limits), 3.0, 0.01);
+}
+
+TEST(MinimumTime, SlowsForCurvature) {
+  // a quarter circle of radius 10 m at sqrt(3 * 10) m/s, entered at that speed
+  std::vector<Vec2> arc;
+  for (int i = 0; i <= 200; ++i) {
+    const double a = M_PI / 2 * i / 200;
+    arc.push_back({10.0 * std::sin(a), 10.0 - 10.0 * std::cos(a)});
+  }
+  const Path p = Path::FromPolyline(arc);
+  const double v = std::sqrt(30.0);
+  EXPECT_NEAR(MinimumTime(p, 0.0, p.length(), v, {15.0, 3.0, 2.0, 3.0}), p.length() / v,
+              0.02 * p.length() / v);
 }
 
 }  // namespace
