@@ -1,7 +1,10 @@
-# The ICMP's readings of steps 5 and 6 (docs/design.md) on the paper study's scenarios: the path's
-# tangent at P_c (toward D, the default, or the turn's own) and the normalisation of W_1, W_2
-# (pooled over each candidate's grid, the default, or on fixed ranges). ICMP only; the same seed
-# and flow groups as paper.yaml, so the default point reproduces paper.yaml's ICMP rows.
+# The ICMP's readings of steps 6 and 11 (docs/design.md) on the paper study's scenarios, each
+# against the earlier one: the speed profile after P_c (ramp to 8 m/s, or the comfortable profile
+# to D, also tried as a whole motion), the normalisation of W_1, W_2 (pooled over each
+# candidate's grid, or fixed on [0, jerk_max^2 T_max] and [0, T_max]) and the clearing step
+# (unchecked, or checked). The path's tangent is the turn's (the default) throughout. ICMP only;
+# the same seed and flow groups as paper.yaml, so the point comfort/fixed/checked reproduces
+# paper.yaml's ICMP rows.
 #   turnlab study assets/studies/icmp_readings.yaml --jobs 2 --out out/studies/icmp_readings
 # docs/results.md has the latest figures.
 name: icmp_readings
@@ -12,8 +15,9 @@ scenarios: 50              # per flow group and sweep point
 set:
   duration_s: 60
 sweep:
-  planner.icmp.path_tangent: [toward_d, turn]
+  planner.icmp.speed_to_d: [ramp, comfort]
   planner.icmp.speed.normalisation: [pooled, fixed]
+  planner.icmp.clearing: [unchecked, checked]
 cells:
   - name: low
     draw: {traffic.flow_rate_vph: [300, 800]}

@@ -1026,7 +1026,8 @@ struct IcmpPlanner::Impl {
       hard.jerk_max = 20.0;
       stop = PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), std::max(dist, to_zone),
                                  curv, hard);
-      if (stop.status != SpeedStatus::kOk && opt.clearing == Clearing::kChecked) {
+      if (stop.status != SpeedStatus::kOk && opt.clearing == Clearing::kChecked &&
+          snap.ego.speed >= 0.1) {  // (a car that practically stands stands, below)
         // not within the zone's edge either: the shortest smooth stop at 3/4 of the car's
         // deceleration (a quintic from v_0 to rest peaks at 1.875 v_0 / T over 0.5 v_0 T, so it
         // needs 0.9375 v_0^2 / a); it may end in the first lane, which beats crossing it
@@ -1317,7 +1318,7 @@ struct IcmpPlanner::Impl {
         std::none_of(c.entered.begin(), c.entered.end(), [](bool e) { return e; });
     if (!stop.feasible && checked && in_no_lane) {
       // not yet in a lane: only a plan that passes every check, after every relevant vehicle;
-      // else the hardest stop the car can make
+      // else the shortest smooth stop the car can make (PlanStop)
       clear = TryCandidate(c, FrameOf(c, -1));
     } else if (c.in_zone || !stop.feasible) {
       CandidateFrame f;

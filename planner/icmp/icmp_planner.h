@@ -58,10 +58,9 @@ struct IcmpOptions {
   double candidate_stop_decel_mps2 = 3.0;  // "comfortably" [m/s^2]
   // conflict points (§3.4)
   ConflictModel conflict_model = ConflictModel::kGmm;
-  // the earlier reading stays the default until the turn's tangent is safe (docs/results.md)
-  PathTangent path_tangent = PathTangent::kTowardD;
-  SpeedToD speed_to_d = SpeedToD::kRamp;
-  Clearing clearing = Clearing::kUnchecked;
+  PathTangent path_tangent = PathTangent::kTurn;
+  SpeedToD speed_to_d = SpeedToD::kComfort;
+  Clearing clearing = Clearing::kChecked;
   std::string models;       // folder of leading.yaml and following.yaml; empty: the shipped models
   int conflict_points = 8;  // K per candidate (mean, quantiles, last P_c)
   double crossing_band_m = 4.0;  // P_c within this of the nominal crossing along the lane

@@ -44,11 +44,11 @@ enum class NormalisationMode { kFixed, kPooled };
 
 struct SpeedOptions {
   double alpha = 0.5;  // [-] weight of the jerk term (16.a)
-  // pooled stays the default until the fixed reading is part of a safe ICMP (docs/results.md)
-  NormalisationMode normalisation = NormalisationMode::kPooled;
-  double jerk_range_m2ps5 = 20.0;  // [m^2/s^5] W_1 = int j^2 dt / this (fixed normalisation)
-  double time_range_s = 15.0;      // [s] W_2 = T_e / this (fixed normalisation)
-  int time_grid = 16;              // [-] T_e samples of the bracketing pass
+  NormalisationMode normalisation = NormalisationMode::kFixed;
+  // W_1 = int j^2 dt / this: the largest jerk integral within the bounds, jerk_max^2 T_max
+  double jerk_range_m2ps5 = 240.0;  // [m^2/s^5] (4 m/s^3)^2 x 15 s
+  double time_range_s = 15.0;       // [s] W_2 = T_e / this: T_max
+  int time_grid = 16;               // [-] T_e samples of the bracketing pass
   int speed_grid = 4;        // [-] extra v_end samples per T_e (besides the optimum and the ends)
   bool polish = true;        // [-] NLopt COBYLA polishing after the grid and golden section
   int max_evaluations = 12;  // [-] NLopt evaluation budget

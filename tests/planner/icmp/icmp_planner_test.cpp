@@ -28,6 +28,25 @@ TEST(IcmpPlanner, CreptPastTheHoldPointItStopsShortOfTheLaneInsteadOfCrossing) {
   const HoldScene s;
   IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
   // 0.3 m past the hold point (its margin is 0.5 m): still out of the lane, creeping
+  const PlanningSnapshot snap = AtHold(s, 0.3, 0.02, 1.5);
+  const PlanResult r = planner.Plan(snap);
+  ASSERT_FALSE(r.trajectory.empty());
+  // it stays short of the lane until the vehicle has passed it (a 4.6 m car at 12 m/s through
+  // a 3.5 m lane: 0.7 s) and t_PET after: a stop, or a start that waits for it
+  const double zone_edge = s.x.oncoming_lanes().front().ego_in_s;
+  const double passed = snap.t + 1.5 + 0.7 + s.options.t_pet_min_s;
+  for (const auto& q : r.trajectory.points) {
+    if (q.t < passed) EXPECT_LT(q.s, zone_edge) << "t = " << q.t << ": " << r.message;
+  }
+  if (r.decision == PlanDecision::kYield) {
+    EXPECT_NEAR(r.trajectory.points.back().speed, 0.0, 1e-6);
+  }
+}
+
+TEST(IcmpPlanner, CreptPastTheHoldPointWithTheEarlierClearingItStops) {
+  HoldScene s;
+  s.options.speed_to_d = SpeedToD::kRamp;  // no comfortable start that waits
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
   const PlanResult r = planner.Plan(AtHold(s, 0.3, 0.02, 1.5));
   EXPECT_EQ(r.decision, PlanDecision::kYield) << r.message;
   ASSERT_FALSE(r.trajectory.empty());
