@@ -17,6 +17,7 @@
 #include "common/format.h"
 #include "common/numbers.h"
 #include "common/yaml_text.h"
+#include "sim/yaml_keys.h"
 
 namespace turnlab::sim {
 
@@ -137,13 +138,6 @@ bool IsYaml11BoolWord(std::string_view s) {
   return false;
 }
 
-std::string_view KindOf(const YAML::Node& n) {
-  if (n.IsSequence()) return "a sequence";
-  if (n.IsMap()) return "a map";
-  if (n.IsNull()) return "nothing (null)";
-  return "a scalar";
-}
-
 int LineOf(const YAML::Mark& m) { return m.is_null() || m.line < 0 ? 0 : m.line + 1; }
 
 // ---------------------------------------------------------------------------------------------
@@ -181,23 +175,11 @@ class YamlReader {
  public:
   YamlReader(LoadContext& ctx, const YAML::Node& map, std::string prefix)
       : ctx_(ctx), prefix_(std::move(prefix)) {
-    if (!map.IsMap()) return;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      Entry e{it->first, it->second, "", LineOf(it->first.Mark()), false};
-      if (!e.key.IsScalar()) {
-        ctx_.Fail(e.line, prefix_ + "?", "",
-                  "expected a plain key, got " + std::string(KindOf(e.key)));
-        e.used = true;
-      } else {
-        e.name = e.key.Scalar();
-        // a hash of the keys seen, not a scan of them: 100 000 keys take linear time
-        if (const auto [first, fresh] = first_line_.emplace(e.name, e.line); !fresh) {
-          ctx_.Fail(e.line, prefix_ + e.name, "",
-                    "duplicate key (first given on line " + std::to_string(first->second) + ")");
-          e.used = true;
-        }
-      }
-      entries_.push_back(std::move(e));
+    const KeyProblem problem = [&](int line, const std::string& name, std::string message) {
+      ctx_.Fail(line, prefix_ + name, "", std::move(message));
+    };
+    for (MapKey& k : MapKeys(map, problem)) {
+      entries_.push_back({std::move(k.value), std::move(k.name), k.line, k.bad});
     }
   }
 
@@ -354,7 +336,6 @@ class YamlReader {
 
  private:
   struct Entry {
-    YAML::Node key;
     YAML::Node value;
     std::string name;
     int line = 0;
@@ -381,7 +362,6 @@ class YamlReader {
   LoadContext& ctx_;
   std::string prefix_;
   std::vector<Entry> entries_;
-  std::unordered_map<std::string, int> first_line_;  // key -> line of its first occurrence
   std::vector<std::string> known_;
 };
 

@@ -22,6 +22,7 @@
 #include "sim/embedded_scenarios.h"
 #include "sim/scenario_loader.h"
 #include "sim/simulation.h"
+#include "sim/yaml_keys.h"
 
 namespace turnlab::study {
 using eval::ComputeMetrics;
@@ -29,8 +30,11 @@ using eval::ComputeTracking;
 using eval::MetricsOptions;
 using eval::RunMetrics;
 using sim::EmbeddedScenarioNames;
+using sim::LineOf;
 using sim::LoadEmbeddedScenario;
 using sim::LoadScenarioFile;
+using sim::MapKey;
+using sim::MapKeys;
 using sim::OverlayScenarioText;
 using sim::PlannerNames;
 using sim::PlanRecord;
@@ -42,13 +46,9 @@ using sim::ScenarioError;
 namespace {
 
 constexpr std::size_t kMaxCellName = 64;  // [bytes] of a cell name (run ids are file names)
+constexpr double kMaxRuns = 100000;       // runs of one study, each a resolved scenario in memory
 
 using Json = nlohmann::ordered_json;
-
-int LineOf(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  return m.is_null() || m.line < 0 ? 0 : m.line + 1;
-}
 
 // Collects the problems of one study file, as ScenarioError diagnostics.
 struct StudyContext {
@@ -57,6 +57,16 @@ struct StudyContext {
 
   void Fail(int line, std::string field, std::string message) {
     problems.push_back({file, line, std::move(field), "", std::move(message)});
+  }
+  /// The keys of map `n` under the field prefix `prefix` (e.g. "set."); the keys that are not
+  /// plain or repeat an earlier one are reported and left out.
+  std::vector<MapKey> Keys(const YAML::Node& n, const std::string& prefix) {
+    std::vector<MapKey> keys = MapKeys(n, [&](int line, const std::string& name, std::string m) {
+      Fail(line, prefix + name, std::move(m));
+    });
+    keys.erase(std::remove_if(keys.begin(), keys.end(), [](const MapKey& k) { return k.bad; }),
+               keys.end());
+    return keys;
   }
   void ThrowIfAny() {
     if (problems.empty()) return;
@@ -126,14 +136,13 @@ std::vector<FieldSetting> ReadSettings(StudyContext& ctx, const YAML::Node& n,
     ctx.Fail(LineOf(n), field, "expected a map of scenario field paths to values");
     return out;
   }
-  for (auto it = n.begin(); it != n.end(); ++it) {
-    const std::string path = it->first.as<std::string>();
-    if (!ValidPath(path)) {
-      ctx.Fail(LineOf(it->first), field + "." + path,
+  for (const MapKey& k : ctx.Keys(n, field + ".")) {
+    if (!ValidPath(k.name)) {
+      ctx.Fail(k.line, field + "." + k.name,
                "expected a dotted scenario field path such as traffic.flow_rate_vph");
       continue;
     }
-    out.push_back({path, FlowText(it->second), LineOf(it->first)});
+    out.push_back({k.name, FlowText(k.value), k.line});
   }
   return out;
 }
@@ -145,15 +154,14 @@ std::vector<FieldDraw> ReadDraws(StudyContext& ctx, const YAML::Node& n, const s
     ctx.Fail(LineOf(n), field, "expected a map of scenario field paths to [lo, hi]");
     return out;
   }
-  for (auto it = n.begin(); it != n.end(); ++it) {
-    const std::string path = it->first.as<std::string>();
-    const std::string f = field + "." + path;
-    if (!ValidPath(path)) {
-      ctx.Fail(LineOf(it->first), f, "expected a dotted scenario field path");
+  for (const MapKey& k : ctx.Keys(n, field + ".")) {
+    const std::string f = field + "." + k.name;
+    if (!ValidPath(k.name)) {
+      ctx.Fail(k.line, f, "expected a dotted scenario field path");
       continue;
     }
-    FieldDraw d{path, 0.0, 0.0, LineOf(it->first)};
-    const YAML::Node& range = it->second;
+    FieldDraw d{k.name, 0.0, 0.0, k.line};
+    const YAML::Node& range = k.value;
     if (!range.IsSequence() || range.size() != 2) {
       ctx.Fail(LineOf(range), f, "expected [lo, hi], the range of a uniform draw");
       continue;
@@ -172,12 +180,11 @@ std::vector<FieldDraw> ReadDraws(StudyContext& ctx, const YAML::Node& n, const s
 // Rejects the keys of map `n` not in `known`.
 void CheckKeys(StudyContext& ctx, const YAML::Node& n, const std::string& prefix,
                const std::vector<std::string>& known) {
-  for (auto it = n.begin(); it != n.end(); ++it) {
-    const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+  for (const MapKey& k : ctx.Keys(n, prefix)) {
+    if (std::find(known.begin(), known.end(), k.name) != known.end()) continue;
     std::string list;
-    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-    ctx.Fail(LineOf(it->first), prefix + key, "unknown key; expected one of: " + list);
+    for (const auto& name : known) list += (list.empty() ? "" : ", ") + name;
+    ctx.Fail(k.line, prefix + k.name, "unknown key; expected one of: " + list);
   }
 }
 
@@ -350,19 +357,18 @@ StudySpec LoadStudyText(std::string_view yaml, const std::string& source_name,
     if (!sweep.IsMap()) {
       ctx.Fail(LineOf(sweep), "sweep", "expected a map of scenario field paths to value lists");
     } else {
-      for (auto it = sweep.begin(); it != sweep.end(); ++it) {
-        const std::string path = it->first.as<std::string>();
-        const std::string f = "sweep." + path;
-        if (!ValidPath(path)) {
-          ctx.Fail(LineOf(it->first), f, "expected a dotted scenario field path");
+      for (const MapKey& k : ctx.Keys(sweep, "sweep.")) {
+        const std::string f = "sweep." + k.name;
+        if (!ValidPath(k.name)) {
+          ctx.Fail(k.line, f, "expected a dotted scenario field path");
           continue;
         }
-        SweepAxis axis{path, path.substr(path.find_last_of('.') + 1), {}, LineOf(it->first)};
-        if (!it->second.IsSequence() || it->second.size() == 0) {
-          ctx.Fail(LineOf(it->second), f, "expected a non-empty list of values");
+        SweepAxis axis{k.name, k.name.substr(k.name.find_last_of('.') + 1), {}, k.line};
+        if (!k.value.IsSequence() || k.value.size() == 0) {
+          ctx.Fail(LineOf(k.value), f, "expected a non-empty list of values");
           continue;
         }
-        for (const auto& v : it->second) axis.values.push_back(FlowText(v));
+        for (const auto& v : k.value) axis.values.push_back(FlowText(v));
         spec.sweep.push_back(std::move(axis));
       }
       // columns must be unique: fall back to the whole path with '_' for clashing last parts
@@ -409,6 +415,16 @@ StudySpec LoadStudyText(std::string_view yaml, const std::string& source_name,
         ctx.Fail(LineOf(c), "case.planner", "expected one of the study's planners");
       }
     }
+  }
+  // the expansion holds every run in memory: bound it before it is attempted
+  double run_count = static_cast<double>(spec.cells.size()) * spec.scenarios *
+                     static_cast<double>(std::max<std::size_t>(spec.planners.size(), 1));
+  for (const auto& a : spec.sweep) run_count *= static_cast<double>(a.values.size());
+  if (run_count > kMaxRuns) {
+    ctx.Fail(root["sweep"] ? LineOf(root["sweep"]) : LineOf(root["scenarios"]), "scenarios",
+             "the study expands into " + FormatG(run_count, 6) + " runs (cells x scenarios x " +
+                 "sweep points x planners); expected at most " + FormatG(kMaxRuns, 6) +
+                 ": split it into several studies");
   }
   ctx.ThrowIfAny();
   return spec;

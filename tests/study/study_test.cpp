@@ -250,6 +250,50 @@ TEST(StudyFile, ASecondDocumentOrALoneCommaIsRejected) {
   }
 }
 
+TEST(StudyFile, DuplicateKeysAreRejectedAsInScenarios) {
+  const ScenarioDiagnostic top = Problem("scenario: default\nplanners: [gap]\nseed: 1\nseed: 2\n");
+  EXPECT_EQ(top.line, 4);
+  EXPECT_EQ(top.field, "seed");
+  EXPECT_EQ(top.message, "duplicate key (first given on line 3)");
+  const ScenarioDiagnostic in_set =
+      Problem("scenario: default\nplanners: [gap]\nset:\n  duration_s: 20\n  duration_s: 30\n");
+  EXPECT_EQ(in_set.line, 5);
+  EXPECT_EQ(in_set.field, "set.duration_s");
+  const ScenarioDiagnostic in_cell =
+      Problem("scenario: default\nplanners: [gap]\ncells:\n  - name: a\n    name: b\n");
+  EXPECT_EQ(in_cell.line, 5);
+  EXPECT_EQ(in_cell.field, "cells[0].name");
+}
+
+TEST(StudyFile, AComplexKeyInSweepOrSetIsAnInputErrorWithItsLine) {
+  const ScenarioDiagnostic sweep =
+      Problem("scenario: default\nplanners: [gap]\nsweep:\n  ? {a: 1}\n  : [1, 2]\n");
+  EXPECT_EQ(sweep.file, "s.yaml");
+  EXPECT_EQ(sweep.line, 4);
+  EXPECT_EQ(sweep.field, "sweep.?");
+  EXPECT_EQ(sweep.message, "expected a plain key, got a map");
+  const ScenarioDiagnostic set =
+      Problem("scenario: default\nplanners: [gap]\nset:\n  ? [x, y]\n  : 3\n");
+  EXPECT_EQ(set.line, 4);
+  EXPECT_EQ(set.message, "expected a plain key, got a sequence");
+  const ScenarioDiagnostic draw =
+      Problem("scenario: default\nplanners: [gap]\ndraw: {[x]: [1, 2]}\n");
+  EXPECT_EQ(draw.line, 3);
+  EXPECT_EQ(draw.field, "draw.?");
+}
+
+TEST(StudyFile, ASweepThatWouldExpandIntoTooManyRunsIsRefusedBeforeExpanding) {
+  // 8 axes of 10 values: 10^8 points, which used to hang in the expansion
+  std::string yaml = "scenario: default\nplanners: [gap]\nsweep:\n";
+  for (int a = 0; a < 8; ++a) {
+    yaml += "  traffic.lane_width_" + std::to_string(a) + ": [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n";
+  }
+  const ScenarioDiagnostic d = Problem(yaml);
+  EXPECT_EQ(d.line, 4);  // the sweep's first axis
+  EXPECT_NE(d.message.find("expands into 1e+08 runs"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("at most 100000"), std::string::npos) << d.message;
+}
+
 TEST(StudyFile, LongCellNamesAreRefusedSoRunIdsCannotCollide) {
   const std::string a(65, 'a');
   try {
