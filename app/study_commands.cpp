@@ -4,8 +4,10 @@
 // study: a crash or an abort in one becomes that run's "error" record (and its process is
 // replaced), and a study interrupted at any point keeps every record already written, so a rerun
 // only does what is missing.
+#include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +17,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -133,19 +136,53 @@ void RunOne(const study::StudyRun& run, const fs::path& out, bool keep_logs, boo
   } catch (const std::exception& e) {
     record = study::FailedRunRecord(run, e.what());
   }
-  WriteFileAtomic(RecordPath(out, run.id), study::RecordJson(record));
+  try {  // a full disk leaves no record (never half of one): the run is redone on a rerun
+    WriteFileAtomic(RecordPath(out, run.id), study::RecordJson(record));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "run %s: no record written: %s\n", run.id.c_str(), e.what());
+  }
 }
 
-// Whether the record of `run` exists and says it did not fail.
+// Whether the record of `run` exists, reads back and says it did not fail.
 bool RecordOk(const fs::path& out, const study::StudyRun& run) {
   const fs::path p = RecordPath(out, run.id);
   if (!fs::exists(p)) return false;
-  const study::RunRecord r = study::ParseRecordJson(ReadText(p), p.string());
-  for (const auto& [k, v] : r.row) {
-    if (k == "status" && v == "error") return false;
+  try {
+    const study::RunRecord r = study::ParseRecordJson(ReadText(p), p.string());
+    for (const auto& [k, v] : r.row) {
+      if (k == "status" && v == "error") return false;
+    }
+    return true;
+  } catch (const std::runtime_error&) {  // not a record: redone like a missing one
+    return false;
   }
-  return true;
 }
+
+// An exclusive lock on a study folder (flock on DIR/.lock), held while the object lives and
+// by the run processes it forks, so two studies never write into one folder at once.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir) {
+    fs::create_directories(dir);
+    const fs::path file = dir / ".lock";
+    fd_ = open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw std::runtime_error("cannot open " + file.string() + ": " + std::strerror(errno));
+    }
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      throw BadInput(dir.string() +
+                     " is in use by another study (its .lock is held); wait until that study "
+                     "ends or use another --out");
+    }
+  }
+  ~FolderLock() { close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 // A run process: it reads run indices from `down`, runs each and answers one byte on `up`.
 struct Worker {
@@ -202,7 +239,13 @@ int RunPool(const std::vector<study::StudyRun>& runs, const fs::path& out, int j
       const std::string why = WIFSIGNALED(status) ? "the run's process died of signal " +
                                                         std::to_string(WTERMSIG(status))
                                                   : "the run's process exited without a record";
-      WriteFileAtomic(RecordPath(out, run.id), study::RecordJson(study::FailedRunRecord(run, why)));
+      try {  // on a full disk the run stays without a record and is redone on a rerun
+        WriteFileAtomic(RecordPath(out, run.id),
+                        study::RecordJson(study::FailedRunRecord(run, why)));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "run %s: %s; no record written: %s\n", run.id.c_str(), why.c_str(),
+                     e.what());
+      }
     }
     const bool ok = RecordOk(out, run);
     failed += ok ? 0 : 1;
@@ -374,10 +417,15 @@ int RunStudy(const StudyFlags& f) {
   const fs::path out = !f.out.empty() ? fs::path(f.out)
                        : f.track      ? fs::path("out") / "track" / spec.name
                                       : fs::path("out") / "studies" / spec.name;
+  const FolderLock lock(out);
   PrepareFolder(out, spec);
+  // to run: the runs without a valid record, and those whose record is an error (retried)
   std::vector<study::StudyRun> pending;
-  for (auto& r : runs) {
-    if (!fs::exists(RecordPath(out, r.id))) pending.push_back(std::move(r));
+  for (const auto& r : runs) {
+    if (RecordOk(out, r)) continue;
+    std::error_code ec;
+    fs::remove(RecordPath(out, r.id), ec);
+    pending.push_back(r);
   }
   const int jobs =
       f.jobs > 0 ? f.jobs : std::max(1, static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)));
@@ -388,12 +436,19 @@ int RunStudy(const StudyFlags& f) {
   (void)planner::DefaultConflictModels();  // loaded once, shared by the run processes
   Progress progress(static_cast<int>(runs.size()), static_cast<int>(runs.size() - pending.size()));
   const auto start = std::chrono::steady_clock::now();
-  const int failed = RunPool(pending, out, jobs, f.keep_logs, spec.figure_case, progress);
+  const int failed_now = RunPool(pending, out, jobs, f.keep_logs, spec.figure_case, progress);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("study %s: %zu runs done in %.1f s wall, %d failed\n", spec.name.c_str(),
-              pending.size(), wall, failed);
+              pending.size(), wall, failed_now);
   BuildOutputs(out, spec, f.figures, f.track);
+  // the exit status is that of every run of the study (or shard): an error or a missing record
+  const auto failed = std::count_if(runs.begin(), runs.end(),
+                                    [&](const study::StudyRun& r) { return !RecordOk(out, r); });
+  if (failed > 0) {
+    std::printf("study %s: %td of %zu runs failed or have no record; rerun to retry them\n",
+                spec.name.c_str(), failed, runs.size());
+  }
   return failed > 0 ? kExitRunError : kExitOk;
 }
 
@@ -414,6 +469,7 @@ int MergeStudies(const MergeFlags& f) {
   // they are resolved against the current folder
   const study::StudySpec spec = study::LoadStudyText(
       text, (fs::path(f.dirs.front()) / "study.yaml").string(), fs::current_path());
+  const FolderLock lock(out);
   fs::create_directories(out / "runs");
   if (!fs::exists(out / "study.yaml")) WriteFileAtomic(out / "study.yaml", text);
   int copied = 0;

@@ -1,11 +1,14 @@
 // turnlab study / study merge, run as a user would: reproducible results, shards that merge into
 // the unsharded study, resumption, bad input.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <sys/wait.h>
 #include "tests/app/cli_support.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -93,6 +96,65 @@ TEST_F(StudyCli, RerunSkipsFinishedRunsAndRedoesMissingOnes) {
   const Result full = Cli(Study("full"));
   ASSERT_EQ(full.exit_code, 0);
   EXPECT_EQ(Slurp(dir_ / "r" / "results.csv"), Slurp(dir_ / "full" / "results.csv"));
+}
+
+// The record files of the study folder `dir`, by name.
+std::vector<fs::path> Records(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "runs")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST_F(StudyCli, AnErrorRecordIsRetriedOnARerun) {
+  ASSERT_EQ(Cli(Study("e", "--shard 1/2")).exit_code, 0);
+  const std::string results = Slurp(dir_ / "e" / "results.csv");
+  // one run as a killed process leaves it: an error record
+  const fs::path victim = Records(dir_ / "e").front();
+  std::string text = Slurp(victim);
+  const std::size_t at = text.find("\"status\":\"");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, text.find('"', at + 10) - at + 1, "\"status\":\"error\"");
+  std::ofstream(victim) << text;
+  ASSERT_NE(Cli(Study("e", "--shard 1/2")).output.find("1 to run"), std::string::npos);
+  EXPECT_EQ(Slurp(dir_ / "e" / "results.csv"), results);
+  EXPECT_EQ(Slurp(dir_ / "e" / "results.csv").find(",error,"), std::string::npos);
+}
+
+TEST_F(StudyCli, ASecondStudyIntoALockedFolderExitsTwo) {
+  fs::create_directories(dir_ / "l");
+  const int fd = open((dir_ / "l" / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);  // as a running study holds it
+  const Result second = Cli(Study("l", "--shard 1/4"));
+  EXPECT_EQ(second.exit_code, 2) << second.output;
+  EXPECT_NE(second.output.find("is in use by another study"), std::string::npos) << second.output;
+  EXPECT_FALSE(fs::exists(dir_ / "l" / "study.yaml"));
+  close(fd);
+  EXPECT_EQ(Cli(Study("l", "--shard 1/4")).exit_code, 0);
+}
+
+TEST_F(StudyCli, AFullDiskLeavesValidRecordsAndARerunCompletesTheStudy) {
+  ASSERT_EQ(Cli(Study("clean")).exit_code, 0);
+  // files above 8 KiB cannot be written (EFBIG, as ENOSPC on a full disk): the case run's logs
+  // and the longer records fail
+  const Result full =
+      Shell("trap '' XFSZ; ulimit -f 16; " + std::string(TURNLAB_CLI) + " " + Study("d"));
+  EXPECT_EQ(full.exit_code, 1) << full.output;
+  EXPECT_NE(full.output.find("File too large"), std::string::npos) << full.output;
+  const std::vector<fs::path> left = Records(dir_ / "d");
+  EXPECT_LT(left.size(), 8u) << "some records could not be written";
+  for (const fs::path& p : left) {  // every record there is whole, no temporary file is left
+    const std::string text = Slurp(p);
+    EXPECT_EQ(p.extension(), ".json") << p;
+    EXPECT_TRUE(text.size() > 2 && text.front() == '{' && text.substr(text.size() - 2) == "}\n")
+        << p;
+  }
+  const Result rerun = Cli(Study("d"));
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
+  EXPECT_EQ(Slurp(dir_ / "d" / "results.csv"), Slurp(dir_ / "clean" / "results.csv"));
+  EXPECT_EQ(Slurp(dir_ / "d" / "case" / "tracks.csv"),
+            Slurp(dir_ / "clean" / "case" / "tracks.csv"));
 }
 
 TEST_F(StudyCli, BadInputExitsTwoWithTheFileAndLine) {
