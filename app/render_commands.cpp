@@ -2,12 +2,14 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "app/cli.h"
 #include "app/render_flags.h"
+#include "common/format.h"
 #include "logs/run_folder.h"
 #include "render/frame_export.h"
 #include "replay/run_scene.h"
@@ -18,6 +20,8 @@ namespace turnlab::app {
 namespace fs = std::filesystem;
 using replay::ToFrameScenes;
 using replay::ToStaticScene;
+
+constexpr double kMaxFrames = 108001;  // frames of one render: 3600 s at 30 frames/s
 
 double ParseFps(const std::string& text) {
   double fps = 0.0;
@@ -82,6 +86,14 @@ int RenderRunFolder(const fs::path& dir, const RenderFlags& flags) {
   if (log.ego.empty()) throw logs::RunFolderError((dir / "ego.csv").string() + ": no rows");
   const world::Intersection intersection = sim::MakeIntersection(log.scenario);
   const render::RenderOptions options = ParseRenderOptions(flags, intersection);
+  // every frame is built before drawing: bound them (an hour of run at 30 frames/s fits)
+  const double frame_count = std::floor(log.ego.back().state.t * fps) + 1.0;
+  if (frame_count > kMaxFrames) {
+    throw BadInput((dir / "ego.csv").string() + ": the run lasts " +
+                   FormatG(log.ego.back().state.t, 6) + " s, " + FormatG(frame_count, 6) +
+                   " frames at " + FormatG(fps, 6) + " frames/s; expected at most " +
+                   FormatG(kMaxFrames, 6) + " frames: lower --fps");
+  }
   const std::vector<render::FrameScene> frames = ToFrameScenes(log, fps);
   render::SceneRenderer renderer(options, ToStaticScene(intersection));
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace turnlab::logs {
 
@@ -22,7 +23,10 @@ std::string ReadRunFile(const std::filesystem::path& p) {
 }
 
 CsvTable::CsvTable(const std::filesystem::path& path)
-    : path_(path.string()), text_(ReadRunFile(path)) {
+    : CsvTable(ReadRunFile(path), path.string()) {}
+
+CsvTable::CsvTable(std::string text, std::string source_name)
+    : path_(std::move(source_name)), text_(std::move(text)) {
   std::size_t pos = 0;
   int line = 0;
   while (pos < text_.size()) {

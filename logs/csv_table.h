@@ -30,6 +30,8 @@ class CsvTable {
   /// Reads and splits `path`; throws for an unreadable or empty file or a row whose number of
   /// fields differs from the header's.
   explicit CsvTable(const std::filesystem::path& path);
+  /// As CsvTable(path) for the text of a file; `source_name` stands for the file in messages.
+  CsvTable(std::string text, std::string source_name);
 
   std::size_t rows() const { return rows_.size(); }
   /// Index of column `name`; throws naming the header line when it is missing.

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/format.h"
 #include "logs/csv_table.h"
 #include "sim/scenario_loader.h"
 
@@ -30,6 +31,8 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTimeSlack = 1e-6;   // [s] of the files' rounding of times
+constexpr double kMaxBoxSize = 20.0;  // [m] the largest vehicle a scenario has (traffic.length_m)
 
 world::Decision ParseDecision(const std::string& s, const std::function<void(std::string)>& fail) {
   if (s == "none") return world::Decision::kNone;
@@ -60,6 +63,24 @@ int LineOfKey(const std::string& text, const std::string& key) {
   return at == std::string::npos ? 1 : LineAt(text, at);
 }
 
+/// "LINE: key KEY = NUMBER" for the number nlohmann's overflow message `what` quotes ("number
+/// overflow parsing '1e400'"), found in `text` with the key before it; "1" when not found.
+std::string OverflowPlace(const std::string& text, const std::string& what) {
+  const std::size_t open = what.find('\''), close = what.rfind('\'');
+  if (open == std::string::npos || close <= open) return "1";
+  const std::string number = what.substr(open + 1, close - open - 1);
+  const std::size_t at = text.find(number);
+  if (at == std::string::npos) return "1";
+  std::string place = std::to_string(LineAt(text, at));
+  const std::size_t key_end = text.rfind("\":", at);
+  const std::size_t key_start =
+      key_end == std::string::npos ? key_end : text.rfind('"', key_end - 1);
+  if (key_start != std::string::npos) {
+    place += ": key " + text.substr(key_start + 1, key_end - key_start - 1);
+  }
+  return place + " = " + number;
+}
+
 // ---------------------------------------------------------------------------------------------
 
 void ReadSummary(const fs::path& path, RunLog& log) {
@@ -71,10 +92,19 @@ void ReadSummary(const fs::path& path, RunLog& log) {
   } catch (const Json::parse_error& e) {
     throw RunFolderError(where + ":" + std::to_string(LineAt(text, e.byte)) + ": not valid JSON (" +
                          e.what() + ")");
+  } catch (const Json::out_of_range& e) {  // a number beyond a double's range, e.g. 1e400
+    throw RunFolderError(where + ":" + OverflowPlace(text, e.what()) +
+                         ": expected a finite number (" + e.what() + ")");
   }
   std::string key;  // the key being read, for the message
   auto fail = [&](const std::string& what) {
     throw RunFolderError(where + ":" + std::to_string(LineOfKey(text, key)) + ": " + what);
+  };
+  // a number of the file: JSON reads 1e400 as infinity, which no run writes
+  auto number = [&](const Json& obj, const char* name) {
+    const double x = obj.at(name).get<double>();
+    if (!std::isfinite(x)) fail("key " + std::string(name) + ": expected a finite number");
+    return x;
   };
   try {
     key = "planner";
@@ -84,18 +114,23 @@ void ReadSummary(const fs::path& path, RunLog& log) {
     key = "message";
     log.message = j.at("message").get<std::string>();
     key = "duration_s";
-    log.end_time = j.at("duration_s").get<double>();
+    log.end_time = number(j, "duration_s");
+    // a run ends by its scenario's duration_s at the latest (ego.csv's times are bound by it)
+    if (log.end_time < 0.0 || log.end_time > log.scenario.duration_s + 1.0) {
+      fail("key duration_s = " + FormatG(log.end_time, 6) + ": expected a time in [0, " +
+           FormatG(log.scenario.duration_s, 6) + "] s, the scenario's duration_s");
+    }
     key = "travel_time_s";
-    const Json& tt = j.at("ego").at("travel_time_s");
-    log.travel_time = tt.is_null() ? -1.0 : tt.get<double>();
+    const Json& ego = j.at("ego");
+    log.travel_time = ego.at("travel_time_s").is_null() ? -1.0 : number(ego, "travel_time_s");
     key = "collisions";
     for (const Json& c : j.at("collisions")) {
       CollisionRecord r;
-      r.t = c.at("t").get<double>();
+      r.t = number(c, "t");
       r.vehicle_id = c.at("vehicle").get<int>();
-      r.point = {c.at("x").get<double>(), c.at("y").get<double>()};
-      r.ego_speed = c.at("ego_speed_mps").get<double>();
-      r.vehicle_speed = c.at("vehicle_speed_mps").get<double>();
+      r.point = {number(c, "x"), number(c, "y")};
+      r.ego_speed = number(c, "ego_speed_mps");
+      r.vehicle_speed = number(c, "vehicle_speed_mps");
       log.collisions.push_back(r);
     }
     key = "drivers";
@@ -104,11 +139,11 @@ void ReadSummary(const fs::path& path, RunLog& log) {
       o.id = d.at("id").get<int>();
       o.lane = d.at("lane").get<int>();
       o.actual = ParseDecision(d.at("actual").get<std::string>(), fail);
-      o.actual_time = d.at("actual_time_s").get<double>();
+      o.actual_time = number(d, "actual_time_s");
       o.interacted = d.at("interacted").get<bool>();
-      o.traits.threshold_h = d.at("threshold_h").get<double>();
-      o.traits.delay_threshold = d.at("delay_threshold_s").get<double>();
-      o.traits.reaction_time = d.at("reaction_time_s").get<double>();
+      o.traits.threshold_h = number(d, "threshold_h");
+      o.traits.delay_threshold = number(d, "delay_threshold_s");
+      o.traits.reaction_time = number(d, "reaction_time_s");
       o.traits.noncompliant = d.at("noncompliant").get<bool>();
       log.drivers.push_back(o);
     }
@@ -142,6 +177,11 @@ void ReadEgo(const fs::path& path, RunLog& log) {
     VehicleState& s = e.state;
     s.t = csv.Number(r, t);
     if (r > 0 && s.t < log.ego[r - 1].state.t) csv.Fail(csv.Line(r), "column t goes back in time");
+    // the run's end bounds the samples, and so the frames a render makes of them
+    if (s.t < 0.0 || s.t > log.end_time + kTimeSlack) {
+      csv.Fail(csv.Line(r), "column t = " + FormatG(s.t, 6) + ": expected a time in [0, " +
+                                FormatG(log.end_time, 6) + "] s (duration_s of summary.json)");
+    }
     s.position = {csv.Number(r, x), csv.Number(r, y)};
     s.yaw = csv.Number(r, yaw);
     s.speed = csv.Number(r, speed);
@@ -215,6 +255,13 @@ void ReadVehicles(const fs::path& tracks_path, const fs::path& drivers_path, Run
     (void)vx;
     (void)vy;
     v.box = {tracks.Number(r, length), tracks.Number(r, width)};
+    for (const auto& [value, name] : {std::pair{v.box.length, "length"}, {v.box.width, "width"}}) {
+      if (!(value > 0.0 && value <= kMaxBoxSize)) {
+        tracks.Fail(tracks.Line(r), std::string("column ") + name + " = " + FormatG(value, 6) +
+                                        ": expected a size in (0, " + FormatG(kMaxBoxSize, 6) +
+                                        "] m");
+      }
+    }
     world::DriverMemory& m = v.memory;
     const int line = drivers.Line(dr);
     m.decision = ParseDecision(drivers.Text(dr, d_decision),

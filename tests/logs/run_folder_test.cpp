@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "common/format.h"
 #include "eval/metrics.h"
 #include "logs/outputs.h"
 #include "sim/embedded_scenarios.h"
@@ -279,6 +281,53 @@ TEST_F(RunFolderTest, DriversRowsOutOfStepWithTracksAreRejected) {
 TEST_F(RunFolderTest, BadScenarioYamlGivesItsLine) {
   const std::string e = ErrorOf(Damaged("scenario.yaml", "seed: 1\nduration_s: -4\n"));
   EXPECT_NE(e.find("scenario.yaml:2: duration_s = -4"), std::string::npos) << e;
+}
+
+TEST_F(RunFolderTest, AnInfiniteDurationIsAnInputErrorNamingTheKey) {
+  std::string summary = Read("summary.json");
+  const std::size_t at = summary.find("\"duration_s\": ");
+  ASSERT_NE(at, std::string::npos) << summary;
+  summary.replace(at, summary.find(',', at) - at, "\"duration_s\": 1e400");
+  const std::string e = ErrorOf(Damaged("summary.json", summary));
+  EXPECT_NE(e.find("summary.json:"), std::string::npos) << e;
+  EXPECT_NE(e.find("key duration_s = 1e400: expected a finite number"), std::string::npos) << e;
+  summary.replace(at, summary.find(',', at) - at, "\"duration_s\": 1e6");
+  const std::string late = ErrorOf(Damaged("summary.json", summary));
+  EXPECT_NE(late.find("key duration_s = 1e+06: expected a time in [0, 60] s"), std::string::npos)
+      << late;
+}
+
+TEST_F(RunFolderTest, AnEgoTimeAfterTheRunsEndIsRejected) {
+  for (const char* t : {"1e12", "1000000"}) {
+    std::string ego = Read("ego.csv");
+    const std::size_t last = ego.rfind('\n', ego.size() - 2) + 1;  // the last row
+    ego.replace(last, ego.find(',', last) - last, t);
+    const std::string e = ErrorOf(Damaged("ego.csv", ego));
+    EXPECT_NE(e.find("ego.csv:"), std::string::npos) << e;
+    EXPECT_NE(e.find(": column t = " + FormatG(std::stod(t), 6) + ": expected a time in [0, "),
+              std::string::npos)
+        << e;
+  }
+}
+
+TEST_F(RunFolderTest, ANegativeVehicleLengthIsRejected) {
+  std::string tracks = Read("tracks.csv");
+  const std::string header = tracks.substr(0, tracks.find('\n'));
+  const auto column = std::count(header.begin(), header.begin() + header.find("length"), ',');
+  // the first row of an oncoming vehicle (track 0, the ego, has its size in scenario.yaml)
+  std::size_t at = tracks.find("\n1,") + 1;
+  ASSERT_NE(at, 0u) << tracks.substr(0, 200);
+  const int line = 1 + static_cast<int>(std::count(tracks.begin(), tracks.begin() + at, '\n'));
+  for (int c = 0; c < column; ++c) at = tracks.find(',', at) + 1;
+  tracks.replace(at, tracks.find_first_of(",\n", at) - at, "-1");
+  const std::string e = ErrorOf(Damaged("tracks.csv", tracks));
+  EXPECT_NE(e.find("tracks.csv:" + std::to_string(line) +
+                   ": column length = -1: expected a size in (0, 20] m"),
+            std::string::npos)
+      << e;
+  // the ego's own length is scenario.yaml's, checked by the scenario loader
+  const std::string ego = ErrorOf(Damaged("scenario.yaml", "ego:\n  vehicle:\n    length_m: -1\n"));
+  EXPECT_NE(ego.find("scenario.yaml:3: ego.vehicle.length_m = -1"), std::string::npos) << ego;
 }
 
 }  // namespace
