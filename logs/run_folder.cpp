@@ -226,6 +226,11 @@ void ReadVehicles(const fs::path& tracks_path, const fs::path& drivers_path, Run
   std::size_t dr = 0;
   for (std::size_t r = 0; r < tracks.rows(); ++r) {
     const double t = tracks.Number(r, ms) / 1000.0;
+    if (t < 0.0 || t > log.end_time + kTimeSlack) {
+      tracks.Fail(tracks.Line(r),
+                  "column timestamp_ms = " + FormatG(t * 1000.0, 6) + ": expected a time in [0, " +
+                      FormatG(log.end_time * 1000.0, 6) + "] ms (duration_s of summary.json)");
+    }
     if (log.record_times.empty() || t > log.record_times.back() + 1e-9) {
       log.record_times.push_back(t);
     } else if (t < log.record_times.back() - 1e-9) {
@@ -333,6 +338,10 @@ void ReadPlans(const fs::path& path, RunLog& log) {
     }
     if (!log.plans.empty() && p.t < log.plans.back().t) {
       throw RunFolderError(where + ": t goes back in time");
+    }
+    if (p.t < 0.0 || p.t > log.end_time + kTimeSlack) {
+      throw RunFolderError(where + ": t = " + FormatG(p.t, 6) + ": expected a time in [0, " +
+                           FormatG(log.end_time, 6) + "] s (duration_s of summary.json)");
     }
     log.plans.push_back(std::move(p));
   }

@@ -40,6 +40,15 @@ class RenderCli : public ::testing::Test {
                 (dir_ / "live_frames").string() + " --size 320x180 --fps 10");
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
+  // a copy of the shared run's folder, to damage
+  static fs::path CopyOfRun(const std::string& name) {
+    const fs::path copy = dir_ / name;
+    fs::create_directories(copy);
+    for (const auto& e : fs::directory_iterator(dir_ / "run")) {
+      if (e.is_regular_file()) fs::copy_file(e.path(), copy / e.path().filename());
+    }
+    return copy;
+  }
   static fs::path dir_;
   static Result live_;
 };
@@ -150,11 +159,7 @@ TEST_F(RenderCli, BadRenderFlagsExitTwoNamingTheFlag) {
 
 TEST_F(RenderCli, MalformedEgoCsvExitsTwoNamingFileAndLine) {
   ASSERT_EQ(live_.exit_code, 0) << live_.output;
-  const fs::path bad = dir_ / "bad_ego";
-  fs::create_directories(bad);
-  for (const auto& e : fs::directory_iterator(dir_ / "run")) {
-    if (e.is_regular_file()) fs::copy_file(e.path(), bad / e.path().filename());
-  }
+  const fs::path bad = CopyOfRun("bad_ego");
   // line 4 (the third data row): y is not a number
   std::string text = Slurp(bad / "ego.csv");
   std::size_t pos = 0;
@@ -176,6 +181,33 @@ TEST_F(RenderCli, MalformedEgoCsvExitsTwoNamingFileAndLine) {
   const Result r2 = Cli("render " + bad.string() + " --frames " + (dir_ / "never").string());
   EXPECT_EQ(r2.exit_code, 2) << r2.output;
   EXPECT_NE(r2.output.find("ego.csv:2: expected"), std::string::npos) << r2.output;
+}
+
+TEST_F(RenderCli, ARunTooLongToRenderExitsTwoSayingHowManyFrames) {
+  ASSERT_EQ(live_.exit_code, 0) << live_.output;
+  const fs::path dir = CopyOfRun("long");
+  // the run's folder as an hour-long run would leave it: 3600 s in scenario.yaml and
+  // summary.json, the last ego sample at 1000 s
+  std::string scenario = Slurp(dir / "scenario.yaml");
+  const std::size_t d = scenario.find("duration_s: ");
+  scenario.replace(d, scenario.find('\n', d) - d, "duration_s: 3600");
+  std::ofstream(dir / "scenario.yaml", std::ios::binary) << scenario;
+  std::string summary = Slurp(dir / "summary.json");
+  const std::size_t s = summary.find("\"duration_s\": ");
+  summary.replace(s, summary.find(',', s) - s, "\"duration_s\": 3600");
+  std::ofstream(dir / "summary.json", std::ios::binary) << summary;
+  std::string ego = Slurp(dir / "ego.csv");
+  const std::size_t last = ego.rfind('\n', ego.size() - 2) + 1;
+  ego.replace(last, ego.find(',', last) - last, "1000");
+  std::ofstream(dir / "ego.csv", std::ios::binary) << ego;
+  const Result r =
+      Cli("render " + dir.string() + " --fps 240 --frames " + (dir_ / "never").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("the run lasts 1000 s, 240001 frames at 240 frames/s; expected at most "
+                          "108001 frames: lower --fps"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
 }
 
 TEST_F(RenderCli, MissingFfmpegKeepsTheFramesAndExitsOne) {
