@@ -84,27 +84,31 @@ struct DrivabilityOptions {
         model);
     v(FieldInfo{"pair_dt_s", "s", "spacing of the compared plan states", Range{0.0, 0.5, true}},
       pair_dt_s);
-    v(FieldInfo{"position_tol_m", "m", "position error threshold per pair", Range::Positive()},
+    v(FieldInfo{"position_tol_m", "m", "position error threshold per pair",
+                Range{0.0, 5.0, true, false}},
       position_tol_m);
-    v(FieldInfo{"heading_tol_rad", "rad", "heading error threshold per pair", Range::Positive()},
+    v(FieldInfo{"heading_tol_rad", "rad", "heading error threshold per pair",
+                Range{0.0, 1.0, true, false}},
       heading_tol_rad);
     v(FieldInfo{"max_steer_rate_radps", "rad/s", "admissible road-wheel steer rate",
                 Range{0.0, 2.0, true}},
       max_steer_rate_radps);
     v(FieldInfo{"check_steer", "", "compare the end steer with the planned curvature's"},
       check_steer);
-    v(FieldInfo{"steer_tol_rad", "rad", "steer error threshold per pair", Range::Positive()},
+    v(FieldInfo{"steer_tol_rad", "rad", "steer error threshold per pair",
+                Range{0.0, 1.0, true, false}},
       steer_tol_rad);
     v(FieldInfo{"check_speed", "", "compare the end speed with the planned speed"}, check_speed);
-    v(FieldInfo{"speed_tol_mps", "m/s", "speed error threshold per pair", Range::Positive()},
+    v(FieldInfo{"speed_tol_mps", "m/s", "speed error threshold per pair",
+                Range{0.0, 5.0, true, false}},
       speed_tol_mps);
     v(FieldInfo{"stop_at_first_failure", "", "stop the kinematic check at the first failing pair"},
       stop_at_first_failure);
     v(FieldInfo{"bullet_position_tol_m", "m", "position error threshold of the Bullet rollout",
-                Range::Positive()},
+                Range{0.0, 5.0, true, false}},
       bullet_position_tol_m);
     v(FieldInfo{"bullet_heading_tol_rad", "rad", "heading error threshold of the Bullet rollout",
-                Range::Positive()},
+                Range{0.0, 1.0, true, false}},
       bullet_heading_tol_rad);
   }
   /// Field messages (empty when valid), plus the rule max_steer_rate_radps * pair_dt_s <= 0.1 rad

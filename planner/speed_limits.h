@@ -17,12 +17,15 @@ struct SpeedLimits {
 
   template <class V>
   void VisitFields(V&& v) {
-    v(FieldInfo{"v_max", "m/s", "speed bound", Range::Positive()}, v_max);
-    v(FieldInfo{"a_min", "m/s^2", "acceleration lower bound", Range::Negative()}, a_min);
-    v(FieldInfo{"a_max", "m/s^2", "acceleration upper bound", Range::Positive()}, a_max);
-    v(FieldInfo{"jerk_min", "m/s^3", "jerk lower bound", Range::Negative()}, jerk_min);
-    v(FieldInfo{"jerk_max", "m/s^3", "jerk upper bound", Range::Positive()}, jerk_max);
-    v(FieldInfo{"a_lat_max", "m/s^2", "lateral acceleration bound", Range::Positive()}, a_lat_max);
+    v(FieldInfo{"v_max", "m/s", "speed bound", Range{0.0, 40.0, true, false}}, v_max);
+    v(FieldInfo{"a_min", "m/s^2", "acceleration lower bound", Range{-15.0, 0.0, false, true}},
+      a_min);
+    v(FieldInfo{"a_max", "m/s^2", "acceleration upper bound", Range{0.0, 10.0, true, false}},
+      a_max);
+    v(FieldInfo{"jerk_min", "m/s^3", "jerk lower bound", Range{-50.0, 0.0, false, true}}, jerk_min);
+    v(FieldInfo{"jerk_max", "m/s^3", "jerk upper bound", Range{0.0, 50.0, true, false}}, jerk_max);
+    v(FieldInfo{"a_lat_max", "m/s^2", "lateral acceleration bound", Range{0.0, 10.0, true, false}},
+      a_lat_max);
     v(FieldInfo{"lateral_dt", "s", "time grid of the lateral check", Range{0.0, 0.05, true, false}},
       lateral_dt);
   }

@@ -19,6 +19,12 @@ std::vector<std::string> Scenario::Validate() const {
   }
   for (const auto& e : intersection.Validate()) add("intersection." + e);
   for (const auto& e : traffic.Validate(intersection.oncoming_lanes)) add("traffic." + e);
+  // the rules the ego and the planners check before a run, so that a valid scenario runs
+  for (const auto& e : ego.vehicle.Validate()) add("ego.vehicle." + e);
+  for (const auto& e : planner.icmp.path.Validate()) add("planner.icmp.path." + e);
+  for (const auto& e : planner.icmp.drivability.Validate()) add("planner.icmp.drivability." + e);
+  for (const auto& e : planner.icmp.speed.Validate()) add("planner.icmp.speed." + e);
+  for (const auto& e : planner.pf.Validate()) add("planner.pf." + e);
   const double ratio = simulation.planning_dt_s / simulation.physics_dt_s;
   if (std::abs(ratio - std::round(ratio)) > 1e-9) {
     add("simulation.planning_dt_s: expected a whole multiple of physics_dt_s");

@@ -368,10 +368,8 @@ void BulletWorld::RemoveKinematicBox(int id) {
 RaycastVehicle& BulletWorld::AddEgo(const VehicleParams& p, const VehicleState& start) {
   Impl& w = *impl_;
   if (w.ego) throw std::logic_error("BulletWorld::AddEgo: the world already has an ego");
-  std::vector<std::string> errors = ValidateFields(p, "vehicle.");
-  if (!(p.height_m > RaycastVehicle::kBodyClearance + 0.1)) {
-    errors.push_back("vehicle.height_m: expected more than the body clearance + 0.1 m");
-  }
+  std::vector<std::string> errors;
+  for (const auto& e : p.Validate()) errors.push_back("vehicle." + e);  // the scenario's rules
   if (!IsFinite(start) || start.speed < 0.0) {
     errors.push_back("start state: expected finite values and speed >= 0");
   }

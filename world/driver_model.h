@@ -49,11 +49,12 @@ struct DriverParams {
     v(FieldInfo{"threshold_h_sd_mps2", "m/s^2", "spread of H over drivers",
                 Range::Closed(0.0, 5.0)},
       threshold_h_sd_mps2);
-    v(FieldInfo{"delay_threshold_s", "s", "mean yield-delay threshold", Range::NonNegative()},
+    v(FieldInfo{"delay_threshold_s", "s", "mean yield-delay threshold", Range::Closed(0.0, 30.0)},
       delay_threshold_s);
-    v(FieldInfo{"delay_threshold_sd_s", "s", "spread of the delay threshold", Range::NonNegative()},
+    v(FieldInfo{"delay_threshold_sd_s", "s", "spread of the delay threshold",
+                Range::Closed(0.0, 10.0)},
       delay_threshold_sd_s);
-    v(FieldInfo{"reaction_time_min_s", "s", "shortest reaction time", Range::NonNegative()},
+    v(FieldInfo{"reaction_time_min_s", "s", "shortest reaction time", Range::Closed(0.0, 3.0)},
       reaction_time_min_s);
     v(FieldInfo{"reaction_time_max_s", "s", "longest reaction time", Range::Closed(0.0, 3.0)},
       reaction_time_max_s);
@@ -64,24 +65,25 @@ struct DriverParams {
                 Range::Probability()},
       noncompliant_share);
     v(FieldInfo{"interaction_margin_s", "s", "t_margin of the interaction guard",
-                Range::NonNegative()},
+                Range::Closed(0.0, 10.0)},
       interaction_margin_s);
-    v(FieldInfo{"safety_time_s", "s", "t_safe after the ego has cleared", Range::NonNegative()},
+    v(FieldInfo{"safety_time_s", "s", "t_safe after the ego has cleared", Range::Closed(0.0, 10.0)},
       safety_time_s);
     v(FieldInfo{"yield_max_decel_mps2", "m/s^2", "largest deceleration the delay rule accepts",
-                Range::Positive()},
+                Range{0.0, 15.0, true, false}},
       yield_max_decel_mps2);
-    v(FieldInfo{"commit_decel_mps2", "m/s^2", "commitment deceleration b_comf", Range::Positive()},
+    v(FieldInfo{"commit_decel_mps2", "m/s^2", "commitment deceleration b_comf",
+                Range{0.0, 15.0, true, false}},
       commit_decel_mps2);
-    v(FieldInfo{"hysteresis_accel_mps2", "m/s^2", "hysteresis on a_c", Range::NonNegative()},
+    v(FieldInfo{"hysteresis_accel_mps2", "m/s^2", "hysteresis on a_c", Range::Closed(0.0, 5.0)},
       hysteresis_accel_mps2);
-    v(FieldInfo{"hysteresis_delay_s", "s", "hysteresis on the delay", Range::NonNegative()},
+    v(FieldInfo{"hysteresis_delay_s", "s", "hysteresis on the delay", Range::Closed(0.0, 10.0)},
       hysteresis_delay_s);
     v(FieldInfo{"release_time_s", "s", "give up yielding after the ego stood this long",
-                Range::NonNegative()},
+                Range::Closed(0.0, 30.0)},
       release_time_s);
     v(FieldInfo{"ego_max_speed_mps", "m/s", "clamp of the ego's extrapolated speed",
-                Range::Positive()},
+                Range{0.0, 40.0, true, false}},
       ego_max_speed_mps);
   }
 };

@@ -19,17 +19,21 @@ struct IdmParams {
 
   template <class V>
   void VisitFields(V&& v) {
-    v(FieldInfo{"desired_speed_mps", "m/s", "IDM desired speed v0", Range::Positive()},
+    v(FieldInfo{"desired_speed_mps", "m/s", "IDM desired speed v0", Range::Closed(2.0, 40.0)},
       desired_speed_mps);
-    v(FieldInfo{"time_headway_s", "s", "IDM safe time headway T", Range::Positive()},
+    v(FieldInfo{"time_headway_s", "s", "IDM safe time headway T", Range{0.0, 10.0, true, false}},
       time_headway_s);
-    v(FieldInfo{"max_accel_mps2", "m/s^2", "IDM maximum acceleration a", Range::Positive()},
+    v(FieldInfo{"max_accel_mps2", "m/s^2", "IDM maximum acceleration a",
+                Range{0.0, 10.0, true, false}},
       max_accel_mps2);
-    v(FieldInfo{"comfort_decel_mps2", "m/s^2", "IDM comfortable deceleration b", Range::Positive()},
+    v(FieldInfo{"comfort_decel_mps2", "m/s^2", "IDM comfortable deceleration b",
+                Range{0.0, 10.0, true, false}},
       comfort_decel_mps2);
-    v(FieldInfo{"min_gap_m", "m", "IDM standstill gap s0", Range::NonNegative()}, min_gap_m);
-    v(FieldInfo{"exponent", "", "IDM acceleration exponent delta", Range::Positive()}, exponent);
-    v(FieldInfo{"max_decel_mps2", "m/s^2", "physical deceleration limit", Range::Positive()},
+    v(FieldInfo{"min_gap_m", "m", "IDM standstill gap s0", Range::Closed(0.0, 20.0)}, min_gap_m);
+    v(FieldInfo{"exponent", "", "IDM acceleration exponent delta", Range{0.0, 10.0, true, false}},
+      exponent);
+    v(FieldInfo{"max_decel_mps2", "m/s^2", "physical deceleration limit",
+                Range{0.0, 15.0, true, false}},
       max_decel_mps2);
   }
 };

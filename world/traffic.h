@@ -46,7 +46,7 @@ struct ExplicitVehicle {
                 Range::Closed(-5.0, 5.0)},
       threshold_h_mps2);
     v(FieldInfo{"delay_threshold_s", "s", "own delay threshold (omit to draw)",
-                Range::NonNegative()},
+                Range::Closed(0.0, 30.0)},
       delay_threshold_s);
     v(FieldInfo{"reaction_time_s", "s", "own reaction time (omit to draw)",
                 Range::Closed(0.0, 3.0)},
@@ -74,16 +74,19 @@ struct TrafficParams {
     v(FieldInfo{"flow_rate_vph", "veh/h", "total oncoming flow (0: only listed vehicles)",
                 Range::Closed(0.0, 3600.0)},
       flow_rate_vph);
-    v(FieldInfo{"min_headway_s", "s", "shift of the exponential headways", Range::Positive()},
+    v(FieldInfo{"min_headway_s", "s", "shift of the exponential headways",
+                Range{0.0, 10.0, true, false}},
       min_headway_s);
-    v(FieldInfo{"desired_speed_sd_mps", "m/s", "spread of desired speeds", Range::NonNegative()},
+    v(FieldInfo{"desired_speed_sd_mps", "m/s", "spread of desired speeds",
+                Range::Closed(0.0, 10.0)},
       desired_speed_sd_mps);
     v(FieldInfo{"length_mean_m", "m", "mean vehicle length", Range::Closed(2.0, 20.0)},
       length_mean_m);
-    v(FieldInfo{"length_sd_m", "m", "spread of vehicle lengths", Range::NonNegative()},
+    v(FieldInfo{"length_sd_m", "m", "spread of vehicle lengths", Range::Closed(0.0, 5.0)},
       length_sd_m);
     v(FieldInfo{"width_mean_m", "m", "mean vehicle width", Range::Closed(1.0, 3.0)}, width_mean_m);
-    v(FieldInfo{"width_sd_m", "m", "spread of vehicle widths", Range::NonNegative()}, width_sd_m);
+    v(FieldInfo{"width_sd_m", "m", "spread of vehicle widths", Range::Closed(0.0, 1.0)},
+      width_sd_m);
     v.Section("idm", "car-following model of the oncoming vehicles", idm);
     v.Section("driver", "yield/preempt driver model", driver);
   }

@@ -11,6 +11,23 @@
 #include "planner/ttc.h"
 
 namespace turnlab::planner {
+
+double PotentialFieldOptions::RolloutSteps() const {
+  const double jerks = std::floor((limits.jerk_max - limits.jerk_min) / jerk_step_mps3 + 1e-9) + 1;
+  return std::ceil(horizon_s / step_s - 1e-9) * jerks;
+}
+
+std::vector<std::string> PotentialFieldOptions::Validate() const {
+  std::vector<std::string> errors = ValidateFields(*this);
+  if (errors.empty() && RolloutSteps() > kMaxRolloutSteps) {
+    errors.push_back("step_s = " + FormatG(step_s, 6) +
+                     ": horizon_s / step_s x jerks of the grid = " + FormatG(RolloutSteps(), 6) +
+                     " rollout steps per cycle; expected at most " + FormatG(kMaxRolloutSteps, 6) +
+                     ", as a cycle's time grows with them (a longer step_s or jerk_step_mps3, or "
+                     "a shorter horizon_s)");
+  }
+  return errors;
+}
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();

@@ -69,20 +69,23 @@ struct PotentialFieldOptions {
 
   template <class V>
   void VisitFields(V&& v) {
-    v(FieldInfo{"amplitude", "", "peak A of a vehicle's field", Range::Positive()}, amplitude);
-    v(FieldInfo{"sigma0_m", "m", "longitudinal spread sigma_0 behind a vehicle", Range::Positive()},
+    v(FieldInfo{"amplitude", "", "peak A of a vehicle's field", Range{0.0, 1000.0, true, false}},
+      amplitude);
+    v(FieldInfo{"sigma0_m", "m", "longitudinal spread sigma_0 behind a vehicle",
+                Range{0.0, 100.0, true, false}},
       sigma0_m);
     v(FieldInfo{"k_v_s", "s", "growth k_v of the spread ahead of a vehicle with its speed",
-                Range::NonNegative()},
+                Range::Closed(0.0, 10.0)},
       k_v_s);
     v(FieldInfo{"margin_m", "m", "margin m added to the half widths in sigma_eta",
-                Range::NonNegative()},
+                Range::Closed(0.0, 5.0)},
       margin_m);
     v(FieldInfo{"w_v", "1/(m/s)^2", "weight of the squared speed error per step",
-                Range::NonNegative()},
+                Range::Closed(0.0, 1000.0)},
       w_v);
-    v(FieldInfo{"w_j", "1/(m/s^3)^2", "weight of the squared jerk", Range::NonNegative()}, w_j);
-    v(FieldInfo{"desired_speed_mps", "m/s", "desired speed v_des", Range::Positive()},
+    v(FieldInfo{"w_j", "1/(m/s^3)^2", "weight of the squared jerk", Range::Closed(0.0, 1000.0)},
+      w_j);
+    v(FieldInfo{"desired_speed_mps", "m/s", "desired speed v_des", Range{0.0, 30.0, true, false}},
       desired_speed_mps);
     v(FieldInfo{"horizon_s", "s", "rollout horizon", Range::Closed(0.5, 10.0)}, horizon_s);
     v(FieldInfo{"step_s", "s", "rollout step", Range::Closed(0.01, 0.5)}, step_s);
@@ -90,32 +93,39 @@ struct PotentialFieldOptions {
       jerk_step_mps3);
     v.Section("limits", "speed, acceleration, jerk and lateral limits (as ICMP)", limits);
     v(FieldInfo{"comfort_decel_mps2", "m/s^2", "braking of the speed envelope and the stop plan",
-                Range::Positive()},
+                Range{0.0, 10.0, true, false}},
       comfort_decel_mps2);
     v(FieldInfo{"hold_margin_m", "m", "hold short of the first conflict zone by",
-                Range::NonNegative()},
+                Range::Closed(0.0, 10.0)},
       hold_margin_m);
     v(FieldInfo{"commit_tolerance_m", "m", "past the hold point by more than this: committed",
-                Range::NonNegative()},
+                Range::Closed(0.0, 10.0)},
       commit_tolerance_m);
     v(FieldInfo{"v_c_min_mps", "m/s", "least speed inside a lane (unless accelerating)",
-                Range::Positive()},
+                Range{0.0, 10.0, true, false}},
       v_c_min_mps);
-    v(FieldInfo{"ttc_min_s", "s", "least time to collision (eq. 18)", Range::NonNegative()},
+    v(FieldInfo{"ttc_min_s", "s", "least time to collision (eq. 18)", Range::Closed(0.0, 10.0)},
       ttc_min_s);
-    v(FieldInfo{"ttc_horizon_s", "s", "TTC look-ahead", Range::Positive()}, ttc_horizon_s);
-    v(FieldInfo{"ttc_inflate_m", "m", "box inflation of the TTC check", Range::NonNegative()},
+    v(FieldInfo{"ttc_horizon_s", "s", "TTC look-ahead", Range{0.0, 20.0, true, false}},
+      ttc_horizon_s);
+    v(FieldInfo{"ttc_inflate_m", "m", "box inflation of the TTC check", Range::Closed(0.0, 5.0)},
       ttc_inflate_m);
     v(FieldInfo{"plan_length_s", "s", "least length of the planned trajectory",
                 Range::Closed(1.0, 60.0)},
       plan_length_s);
     v(FieldInfo{"replan_error_m", "m", "use the previous plan's acceleration below this error",
-                Range::NonNegative()},
+                Range::Closed(0.0, 10.0)},
       replan_error_m);
     v(FieldInfo{"mattered_share", "", "field peak share of A that logs a vehicle as candidate",
                 Range::Probability()},
       mattered_share);
   }
+  /// Field errors, and the bound on a cycle's cost: the rollouts of every jerk of the grid over
+  /// the horizon, (horizon_s / step_s) x ((jerk_max - jerk_min) / jerk_step_mps3 + 1) steps.
+  std::vector<std::string> Validate() const;
+  /// Rollout steps of one cycle (each evaluates the field of every oncoming vehicle).
+  double RolloutSteps() const;
+  static constexpr double kMaxRolloutSteps = 20000;  // 20 x the default's 990
 };
 
 /// Field U_i [-] of one oncoming vehicle at world point `x` [m], the vehicle's footprint centre

@@ -61,26 +61,28 @@ struct BezierPathOptions {
 
   template <class V>
   void VisitFields(V&& v) {
-    v(FieldInfo{"w_velocity", "", "weight of the squared first derivative", Range::NonNegative()},
+    v(FieldInfo{"w_velocity", "", "weight of the squared first derivative",
+                Range::Closed(0.0, 1000.0)},
       w_velocity);
     v(FieldInfo{"w_acceleration", "", "weight of the squared second derivative",
-                Range::NonNegative()},
+                Range::Closed(0.0, 1000.0)},
       w_acceleration);
-    v(FieldInfo{"w_jerk", "", "weight of the squared third derivative", Range::NonNegative()},
+    v(FieldInfo{"w_jerk", "", "weight of the squared third derivative", Range::Closed(0.0, 1000.0)},
       w_jerk);
-    v(FieldInfo{"max_curvature", "1/m", "curvature bound of the path", Range::Positive()},
+    v(FieldInfo{"max_curvature", "1/m", "curvature bound of the path",
+                Range{0.0, 1.0, true, false}},
       max_curvature);
     v(FieldInfo{"min_handle_fraction", "", "least mu and lambda as a share of |P_c - P_0|",
                 Range{0.0, 0.5, true, false}},
       min_handle_fraction);
-    v(FieldInfo{"check_samples", "", "tau grid of the curvature check", Range::AtLeast(10)},
+    v(FieldInfo{"check_samples", "", "tau grid of the curvature check", Range::Closed(10, 10000)},
       check_samples);
     v(FieldInfo{"constraint_samples", "", "tau grid of the optimiser's curvature constraints",
-                Range::AtLeast(4)},
+                Range::Closed(4, 1000)},
       constraint_samples);
-    v(FieldInfo{"path_samples", "", "samples per segment of the path", Range::AtLeast(2)},
+    v(FieldInfo{"path_samples", "", "samples per segment of the path", Range::Closed(2, 1000)},
       path_samples);
-    v(FieldInfo{"max_evaluations", "", "optimiser evaluation budget", Range::AtLeast(10)},
+    v(FieldInfo{"max_evaluations", "", "optimiser evaluation budget", Range::Closed(10, 100000)},
       max_evaluations);
   }
   /// Field errors (empty when valid); also rejects all three weights zero.

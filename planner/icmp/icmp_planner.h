@@ -103,7 +103,7 @@ struct IcmpOptions {
                 Range::Closed(0.0, 3.0)},
       candidate_reaction_s);
     v(FieldInfo{"candidate_stop_decel_mps2", "m/s^2", "comfortable stop of a candidate",
-                Range::Positive()},
+                Range{0.0, 10.0, true, false}},
       candidate_stop_decel_mps2);
     VisitChoice(v,
                 FieldInfo{"conflict_model",
@@ -128,23 +128,27 @@ struct IcmpOptions {
     v(FieldInfo{"crossing_band_m", "m", "conflict points within this of the nominal crossing",
                 Range::Closed(0.0, 20.0)},
       crossing_band_m);
-    v(FieldInfo{"t_pet_min_s", "s", "least post-encroachment time", Range::NonNegative()},
+    v(FieldInfo{"t_pet_min_s", "s", "least post-encroachment time", Range::Closed(0.0, 10.0)},
       t_pet_min_s);
-    v(FieldInfo{"ttc_min_s", "s", "least time to collision (eq. 18)", Range::NonNegative()},
+    v(FieldInfo{"ttc_min_s", "s", "least time to collision (eq. 18)", Range::Closed(0.0, 10.0)},
       ttc_min_s);
-    v(FieldInfo{"ttc_horizon_s", "s", "TTC look-ahead", Range::Positive()}, ttc_horizon_s);
-    v(FieldInfo{"ttc_inflate_m", "m", "box inflation of the TTC check", Range::NonNegative()},
+    v(FieldInfo{"ttc_horizon_s", "s", "TTC look-ahead", Range{0.0, 20.0, true, false}},
+      ttc_horizon_s);
+    v(FieldInfo{"ttc_inflate_m", "m", "box inflation of the TTC check", Range::Closed(0.0, 5.0)},
       ttc_inflate_m);
-    v(FieldInfo{"t_max_s", "s", "longest time to the conflict point", Range::Positive()}, t_max_s);
-    v(FieldInfo{"v_c_min_mps", "m/s", "least speed at the conflict point", Range::Positive()},
+    v(FieldInfo{"t_max_s", "s", "longest time to the conflict point",
+                Range{0.0, 60.0, true, false}},
+      t_max_s);
+    v(FieldInfo{"v_c_min_mps", "m/s", "least speed at the conflict point",
+                Range{0.0, 10.0, true, false}},
       v_c_min_mps);
-    v(FieldInfo{"max_speed_mps", "m/s", "speed bound of the plan", Range::Positive()},
+    v(FieldInfo{"max_speed_mps", "m/s", "speed bound of the plan", Range{0.0, 40.0, true, false}},
       max_speed_mps);
     v(FieldInfo{"exit_speed_mps", "m/s", "speed reached after the conflict point",
-                Range::Positive()},
+                Range{0.0, 40.0, true, false}},
       exit_speed_mps);
     v(FieldInfo{"hold_margin_m", "m", "hold short of the first conflict zone by",
-                Range::NonNegative()},
+                Range::Closed(0.0, 10.0)},
       hold_margin_m);
     v(FieldInfo{"min_lead_m", "m", "conflict points at least this far ahead of the ego",
                 Range::Closed(0.5, 20.0)},
@@ -153,10 +157,10 @@ struct IcmpOptions {
                 Range::Closed(0.0, 30.0)},
       exit_join_m);
     v(FieldInfo{"mismatch_grace_s", "s", "rolling safety starts this long after GO",
-                Range::NonNegative()},
+                Range::Closed(0.0, 10.0)},
       mismatch_grace_s);
     v(FieldInfo{"replan_error_m", "m", "use the previous plan's acceleration below this error",
-                Range::NonNegative()},
+                Range::Closed(0.0, 10.0)},
       replan_error_m);
     v.Section("speed", "quintic speed planning (§3.5.2)", speed);
     v.Section("path", "Bezier path planning (§3.5.1)", path);

@@ -66,22 +66,37 @@ struct SpeedOptions {
                           {"fixed", "pooled"}},
                 normalisation);
     v(FieldInfo{"jerk_range_m2ps5", "m^2/s^5", "jerk-integral range of the fixed normalisation",
-                Range::Positive()},
+                Range{0.0, 1e4, true, false}},
       jerk_range_m2ps5);
-    v(FieldInfo{"time_range_s", "s", "time range of the fixed normalisation", Range::Positive()},
+    v(FieldInfo{"time_range_s", "s", "time range of the fixed normalisation",
+                Range{0.0, 60.0, true, false}},
       time_range_s);
-    v(FieldInfo{"time_grid", "", "T_e samples of the bracketing pass", Range::AtLeast(2)},
+    v(FieldInfo{"time_grid", "", "T_e samples of the bracketing pass", Range::Closed(2, 200)},
       time_grid);
-    v(FieldInfo{"speed_grid", "", "extra v_end samples per T_e", Range::AtLeast(0)}, speed_grid);
+    v(FieldInfo{"speed_grid", "", "extra v_end samples per T_e", Range::Closed(0, 100)},
+      speed_grid);
     v(FieldInfo{"polish", "", "polish the 1-D optimum with NLopt COBYLA"}, polish);
-    v(FieldInfo{"max_evaluations", "", "NLopt evaluation budget", Range::AtLeast(1)},
+    v(FieldInfo{"max_evaluations", "", "NLopt evaluation budget", Range::Closed(1, 10000)},
       max_evaluations);
     v(FieldInfo{"active_margin", "", "normalised slack below which a constraint is active",
-                Range::NonNegative()},
+                Range::Closed(0.0, 1.0)},
       active_margin);
     v.Section("limits", "speed, acceleration, jerk and lateral bounds", limits);
   }
-  std::vector<std::string> Validate() const { return ValidateFields(*this); }
+  /// Field errors, and the bound on a candidate's cost: time_grid x (speed_grid + 1) profiles.
+  std::vector<std::string> Validate() const {
+    std::vector<std::string> errors = ValidateFields(*this);
+    const double profiles = static_cast<double>(time_grid) * (speed_grid + 1);
+    if (errors.empty() && profiles > kMaxProfiles) {
+      errors.push_back("speed_grid = " + std::to_string(speed_grid) +
+                       ": time_grid x (speed_grid + 1) = " + std::to_string(time_grid) + " x " +
+                       std::to_string(speed_grid + 1) + " profiles per conflict point; expected " +
+                       "at most " + std::to_string(static_cast<int>(kMaxProfiles)) +
+                       ", as a cycle's time grows with them");
+    }
+    return errors;
+  }
+  static constexpr double kMaxProfiles = 2000;  // 33 x the default's 12 x 5
 };
 
 /// |kappa| along a path as knots (s_i, |kappa_i|), s_i increasing from 0. Between knots the

@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "sim/embedded_scenarios.h"
@@ -274,6 +275,8 @@ class RoundTripWriter {
       {"simulation.physics_dt_s", 0.005},
       {"simulation.planning_dt_s", 0.05},
       {"simulation.record_dt_s", 0.02},
+      // max_steer_rate_radps * pair_dt_s within the drivability model's accuracy
+      {"planner.icmp.drivability.max_steer_rate_radps", 0.3},
   };
   std::string Indent() const { return std::string(2 * depth_, ' '); }
   void Write(const FieldInfo& f, const std::string& path, const std::string& text) {
@@ -457,7 +460,7 @@ TEST(ScenarioLoaderErrors, NegativeLaneWidthFromFile) {
 
 TEST(ScenarioLoaderErrors, StringWhereANumberIsExpected) {
   ExpectError("seed: 1\ntraffic:\n  idm:\n    time_headway_s: short\n", 4,
-              "traffic.idm.time_headway_s", "= short: expected a number > 0");
+              "traffic.idm.time_headway_s", "= short: expected a number in (0, 10]");
 }
 
 TEST(ScenarioLoaderErrors, QuotedNumberIsAString) {
@@ -491,7 +494,7 @@ TEST(ScenarioLoaderErrors, NotANumber) {
 TEST(ScenarioLoaderErrors, Infinity) {
   ExpectError("traffic:\n  driver:\n    delay_threshold_s: .inf\n", 3,
               "traffic.driver.delay_threshold_s",
-              "= .inf: expected a number >= 0 (NaN and infinity are not allowed)");
+              "= .inf: expected a number in [0, 30] (NaN and infinity are not allowed)");
   ExpectError("ego:\n  vehicle:\n    mass_kg: -.Inf\n", 3, "ego.vehicle.mass_kg",
               "NaN and infinity are not allowed");
   ExpectError("ego:\n  vehicle:\n    mass_kg: 1e999\n", 3, "ego.vehicle.mass_kg",
@@ -617,6 +620,73 @@ TEST(ScenarioLoaderErrors, ThousandsOfProblemsGiveABoundedMessage) {
     EXPECT_EQ(e.diagnostics().size(), 100000u);
     EXPECT_NE(std::string(e.what()).find("(and 99950 more problems)"), std::string::npos);
   }
+}
+
+// Values that validate used to accept and that then made the run fail, hang or run silently
+// with an absurd car: each is now an error at its line.
+TEST(ScenarioLoaderErrors, ValuesARunCannotUseAreRejectedByValidation) {
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      // prefill of ~1e10 vehicles
+      {"traffic:\n  idm:\n    desired_speed_mps: 1e-9\n", "traffic.idm.desired_speed_mps",
+       "expected a number in [2, 40]"},
+      // grids and budgets whose cost grows with them
+      {"planner:\n  icmp:\n    speed:\n      speed_grid: 2147483647\n",
+       "planner.icmp.speed.speed_grid", "expected an integer in [0, 100]"},
+      {"planner:\n  icmp:\n    speed:\n      time_grid: 1000000\n", "planner.icmp.speed.time_grid",
+       "expected an integer in [2, 200]"},
+      {"planner:\n  icmp:\n    path:\n      path_samples: 100000000\n",
+       "planner.icmp.path.path_samples", "expected an integer in [2, 1000]"},
+      {"planner:\n  icmp:\n    path:\n      check_samples: 100000000\n",
+       "planner.icmp.path.check_samples", "expected an integer in [10, 10000]"},
+      {"planner:\n  icmp:\n    path:\n      constraint_samples: 100000000\n",
+       "planner.icmp.path.constraint_samples", "expected an integer in [4, 1000]"},
+      {"planner:\n  icmp:\n    t_max_s: 1e300\n", "planner.icmp.t_max_s",
+       "expected a number in (0, 60]"},
+      // the ego car
+      {"ego:\n  vehicle:\n    height_m: 1e-9\n", "ego.vehicle.height_m",
+       "expected a number in [1, 4]"},
+      {"ego:\n  vehicle:\n    rear_overhang_m: 100\n", "ego.vehicle.rear_overhang_m",
+       "expected a number in [0, 3]"},
+      {"ego:\n  vehicle:\n    mass_kg: 1e300\n", "ego.vehicle.mass_kg",
+       "expected a number in [500, 10000]"},
+      {"ego:\n  vehicle:\n    track_m: 1e4\n", "ego.vehicle.track_m",
+       "expected a number in [1, 3]"},
+      {"ego:\n  vehicle:\n    wheelbase_m: 50\n", "ego.vehicle.wheelbase_m",
+       "expected a number in [1.5, 8]"},
+      {"ego:\n  vehicle:\n    width_m: 1e5\n", "ego.vehicle.width_m",
+       "expected a number in [1, 3]"},
+      {"planner:\n  gap:\n    critical_gap_s: 1e300\n", "planner.gap.critical_gap_s",
+       "expected a number in (0, 20]"},
+      {"planner:\n  pf:\n    limits:\n      jerk_min: -1e300\n", "planner.pf.limits.jerk_min",
+       "expected a number in [-50, 0)"},
+  };
+  for (const auto& [yaml, field, expected] : cases) {
+    const int line = static_cast<int>(std::count(yaml.begin(), yaml.end(), '\n'));
+    ExpectError(yaml, line, field, expected);
+  }
+}
+
+TEST(ScenarioLoaderErrors, RulesBetweenTheCarsFieldsAreValidationsNotRunFailures) {
+  // each field in range, together impossible: the rear axle behind the rear bumper
+  ExpectError("ego:\n  vehicle:\n    rear_overhang_m: 2.5\n", 3, "ego.vehicle.rear_overhang_m",
+              "expected at most length_m - wheelbase_m = 2");
+  ExpectError("ego:\n  vehicle:\n    track_m: 2.5\n", 3, "ego.vehicle.track_m",
+              "expected at most width_m = 1.85");
+  ExpectError("ego:\n  vehicle:\n    cg_height_m: 1.9\n", 3, "ego.vehicle.cg_height_m",
+              "expected below height_m = 1.45");
+}
+
+TEST(ScenarioLoaderErrors, APotentialFieldWhoseCycleCostIsUnboundedIsRejectedSayingWhy) {
+  // each in range, together 1000 steps x 801 jerks per cycle: minutes per run
+  ExpectError(
+      "planner:\n  pf:\n    step_s: 0.01\n    horizon_s: 10\n    jerk_step_mps3: 0.01\n", 3,
+      "planner.pf.step_s",
+      "horizon_s / step_s x jerks of the grid = 801000 rollout steps per cycle; expected at "
+      "most 20000");
+  ExpectError("planner:\n  icmp:\n    speed:\n      time_grid: 200\n      speed_grid: 100\n", 5,
+              "planner.icmp.speed.speed_grid",
+              "time_grid x (speed_grid + 1) = 200 x 101 profiles per conflict point; expected at "
+              "most 2000");
 }
 
 TEST(ScenarioLoader, ClosedChoicesAreReadOnceIntoEnums) {
