@@ -13,6 +13,23 @@ option(TURNLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TURNLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TURNLAB_WERROR "Treat compiler warnings as errors" OFF)
 
+option(TURNLAB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TURNLAB_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
+
+# make sanitize / make fuzz (docs/reliability.md): one clang build serves both, every library
+# instrumented for the sanitizers and, with TURNLAB_FUZZ, for libFuzzer's coverage.
+if(TURNLAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TURNLAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TURNLAB_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # One interface target carries the project's warning flags (docs/design.md, "Code conventions").
 add_library(turnlab_warnings INTERFACE)
 target_compile_options(turnlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -92,6 +109,10 @@ if(TURNLAB_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(TURNLAB_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(TURNLAB_BUILD_BENCH)

@@ -2,8 +2,13 @@
 BUILD_DIR ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
+SANITIZE_DIR ?= build-sanitize
+FUZZ_SECONDS ?= 60
+# ctest -E pattern of the tests left out under the sanitizers (docs/reliability.md says why)
+SANITIZE_EXCLUDE ?= ^$$
 
-.PHONY: all deps configure build demo test bench format format-check clean
+.PHONY: all deps configure build demo test bench format format-check clean sanitize-build \
+	sanitize fuzz
 
 all: build
 
@@ -25,6 +30,20 @@ test: build
 bench: build
 	./scripts/run-benchmarks.sh $(BUILD_DIR)
 
+# One clang build with AddressSanitizer, UndefinedBehaviorSanitizer and libFuzzer's coverage
+# serves make sanitize (the test suite) and make fuzz (scripts/run-fuzzers.sh).
+sanitize-build: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
+		-DTURNLAB_SANITIZE=ON -DTURNLAB_FUZZ=ON -DTURNLAB_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_DIR) -j$(JOBS)
+
+sanitize: sanitize-build
+	ASAN_OPTIONS=$(ASAN_OPTIONS) UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+		ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j$(JOBS) -E '$(SANITIZE_EXCLUDE)'
+
+fuzz: sanitize-build
+	./scripts/run-fuzzers.sh $(SANITIZE_DIR) $(FUZZ_SECONDS)
+
 format:
 	git ls-files '*.h' '*.cpp' | xargs clang-format -i
 
@@ -32,4 +51,4 @@ format-check:
 	git ls-files '*.h' '*.cpp' | xargs clang-format --dry-run -Werror
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)

@@ -10,7 +10,7 @@ packages=(
   libpng-dev libfreetype-dev fonts-dejavu-core
   ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-format
+  clang-format clang-14 libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy
 )
 

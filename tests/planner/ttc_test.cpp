@@ -11,17 +11,11 @@
 #include "common/angles.h"
 #include "common/random.h"
 
-// Counts heap allocations (glibc: the executable's malloc interposes the C library's) while
-// g_count_mallocs is set.
-extern "C" void* __libc_malloc(std::size_t size);
-namespace {
-bool g_count_mallocs = false;
-long g_mallocs = 0;
-}  // namespace
-extern "C" void* malloc(std::size_t size) {
-  if (g_count_mallocs) ++g_mallocs;
-  return __libc_malloc(size);
-}
+#include "tests/malloc_counter.h"
+
+using turnlab::testing::g_count_mallocs;
+using turnlab::testing::g_mallocs;
+using turnlab::testing::kCountsMallocs;
 
 namespace turnlab::planner {
 namespace {
@@ -190,6 +184,7 @@ TEST(Ttc, AgreesWithAnIndependentPolygonOverlapTest) {
 TEST(Ttc, DoesNotAllocate) {
   const OrientedBox a = Box(-20, 0, 0.0, 4, 2), b = Box(0, -15, kPi / 2, 4, 2);
   double sum = 0.0;
+  if (!kCountsMallocs) GTEST_SKIP() << "AddressSanitizer owns malloc: no allocation count";
   g_mallocs = 0;
   g_count_mallocs = true;
   for (int i = 0; i < 1000; ++i) sum += TimeToCollision(a, {10, 0}, b, {0, 5.0 + 1e-3 * i});

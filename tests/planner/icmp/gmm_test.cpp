@@ -18,17 +18,11 @@
 
 #include "common/random.h"
 
-// Counts heap allocations (glibc: the executable's malloc interposes the C library's; operator
-// new and Eigen's aligned_malloc both end here) while g_count_mallocs is set.
-extern "C" void* __libc_malloc(std::size_t size);
-namespace {
-bool g_count_mallocs = false;
-long g_mallocs = 0;
-}  // namespace
-extern "C" void* malloc(std::size_t size) {
-  if (g_count_mallocs) ++g_mallocs;
-  return __libc_malloc(size);
-}
+#include "tests/malloc_counter.h"
+
+using turnlab::testing::g_count_mallocs;
+using turnlab::testing::g_mallocs;
+using turnlab::testing::kCountsMallocs;
 
 namespace turnlab::planner {
 namespace {
@@ -313,6 +307,7 @@ TEST(Gmm, ConditionDoesNotAllocateOnceTheOutputIsShaped) {
   GaussianMixture out;
   Eigen::VectorXd in = V({0.5});
   cond.Condition(in, &out);  // shapes `out`
+  if (!kCountsMallocs) GTEST_SKIP() << "AddressSanitizer owns malloc: no allocation count";
   g_mallocs = 0;
   g_count_mallocs = true;
   for (int i = 0; i < 100; ++i) {
