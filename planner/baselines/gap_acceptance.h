@@ -28,18 +28,24 @@ struct GapAcceptanceOptions {
                 Range{0.0, 20.0, true, false}},
       critical_gap_s);
     v(FieldInfo{"go_hysteresis_s", "s",
-                "a GO taken stands while the gap exceeds critical less this", Range::Closed(0.0, 10.0)},
+                "a GO taken stands while the gap exceeds critical less this",
+                Range::Closed(0.0, 10.0)},
       go_hysteresis_s);
     v(FieldInfo{"hold_margin_m", "m", "hold short of the first conflict zone by",
                 Range::Closed(0.0, 10.0)},
       hold_margin_m);
-    v(FieldInfo{"approach_speed_mps", "m/s", "speed toward the intersection", Range{0.0, 30.0, true, false}},
+    v(FieldInfo{"approach_speed_mps", "m/s", "speed toward the intersection",
+                Range{0.0, 30.0, true, false}},
       approach_speed_mps);
-    v(FieldInfo{"turn_speed_mps", "m/s", "cruise speed through the turn", Range{0.0, 20.0, true, false}},
+    v(FieldInfo{"turn_speed_mps", "m/s", "cruise speed through the turn",
+                Range{0.0, 20.0, true, false}},
       turn_speed_mps);
-    v(FieldInfo{"accel_mps2", "m/s^2", "comfortable acceleration", Range{0.0, 10.0, true, false}}, accel_mps2);
-    v(FieldInfo{"decel_mps2", "m/s^2", "comfortable deceleration", Range{0.0, 10.0, true, false}}, decel_mps2);
-    v(FieldInfo{"max_lateral_accel_mps2", "m/s^2", "lateral acceleration limit", Range{0.0, 10.0, true, false}},
+    v(FieldInfo{"accel_mps2", "m/s^2", "comfortable acceleration", Range{0.0, 10.0, true, false}},
+      accel_mps2);
+    v(FieldInfo{"decel_mps2", "m/s^2", "comfortable deceleration", Range{0.0, 10.0, true, false}},
+      decel_mps2);
+    v(FieldInfo{"max_lateral_accel_mps2", "m/s^2", "lateral acceleration limit",
+                Range{0.0, 10.0, true, false}},
       max_lateral_accel_mps2);
     v(FieldInfo{"horizon_s", "s", "planned trajectory length", Range::Closed(1.0, 60.0)},
       horizon_s);
