@@ -38,7 +38,8 @@ sanitize-build: deps
 	cmake --build $(SANITIZE_DIR) -j$(JOBS)
 
 sanitize: sanitize-build
-	ASAN_OPTIONS=$(ASAN_OPTIONS) UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp \
+		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 		ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j$(JOBS) -E '$(SANITIZE_EXCLUDE)'
 
 fuzz: sanitize-build

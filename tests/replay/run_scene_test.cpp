@@ -85,7 +85,8 @@ TEST(RunScene, OncomingVehicleIsInterpolatedBetweenTenHertzInstants) {
 }
 
 TEST(RunScene, VehicleMissingFromTheNextInstantCarriesOnAtItsVelocity) {
-  const render::Vehicle* v = Find(ToFrameScene(SmallRun(), 0.05), "#4");
+  const render::FrameScene f = ToFrameScene(SmallRun(), 0.05);  // Find points into it
+  const render::Vehicle* v = Find(f, "#4");
   ASSERT_NE(v, nullptr);
   EXPECT_NEAR(v->pose.position.y, 30.0 - 10.0 * 0.05, 1e-9);
 }
