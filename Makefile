@@ -5,7 +5,7 @@ CMAKE_FLAGS ?=
 SANITIZE_DIR ?= build-sanitize
 FUZZ_SECONDS ?= 60
 # ctest -E pattern of the tests left out under the sanitizers (docs/reliability.md says why)
-SANITIZE_EXCLUDE ?= ^$$
+SANITIZE_EXCLUDE ?= ^scripts_install$$
 
 .PHONY: all deps configure build demo test bench package format format-check clean \
 	sanitize-build sanitize fuzz
@@ -37,7 +37,8 @@ package: build  # a .deb of the installed files (docs/plugins.md)
 # serves make sanitize (the test suite) and make fuzz (scripts/run-fuzzers.sh).
 sanitize-build: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
-		-DTURNLAB_SANITIZE=ON -DTURNLAB_FUZZ=ON -DTURNLAB_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+		-DTURNLAB_SANITIZE=ON -DTURNLAB_FUZZ=ON -DTURNLAB_BUILD_BENCH=OFF \
+		-DTURNLAB_BUILD_PYTHON=OFF $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_DIR) -j$(JOBS)
 
 sanitize: sanitize-build
