@@ -243,6 +243,9 @@ struct IcmpPlanner::Impl {
     double conflict_s = 0.0;  // [m] L_p
     bool ok = false;
     Rejection rejection;  // why no path was found
+    // the comfortable profile along the whole path from the ego's state (speed_to_d: comfort):
+    // it depends on the path and the ego only, so the candidates of a cycle share it
+    std::optional<SpeedPlan> comfort;
   };
   // paths and their lane crossings of this cycle, by conflict point [cm]
   std::map<std::pair<long, long>, std::pair<BuiltPath, std::vector<LaneCrossing>>> path_cache;
@@ -603,6 +606,7 @@ struct IcmpPlanner::Impl {
       BuiltPath built = BuildPath(c.snap.ego, c.ego_s, pc);
       std::vector<LaneCrossing> crossings;
       if (built.ok) crossings = Sweep(built.path, 0.0);
+      if (built.ok && opt.speed_to_d == SpeedToD::kComfort) built.comfort = ComfortAlong(c, built);
       cached =
           path_cache.emplace(key, std::make_pair(std::move(built), std::move(crossings))).first;
     }
@@ -686,27 +690,34 @@ struct IcmpPlanner::Impl {
               [](const SolvedProfile& a, const SolvedProfile& b) { return a.r.cost < b.r.cost; });
   }
 
+  // The comfortable profile along the whole of `b`'s path from the ego's state; standing, it
+  // sets off from rest (and may wait before it does, ComfortToD).
+  std::optional<SpeedPlan> ComfortAlong(const Cycle& c, const BuiltPath& b) const {
+    const SpeedLimits& lim = opt.speed.limits;
+    const double v0 = std::max(c.snap.ego.speed, 0.0), a0 = Bound(c.a0, lim.a_min, lim.a_max);
+    const bool standing = Standing(v0, a0);
+    SpeedPlanResult plan =
+        PlanComfortProfile(standing ? 0.0 : v0, standing ? 0.0 : a0, b.path.length(),
+                           Curvature(b.path, 0.0, b.path.length()), opt.max_speed_mps, lim);
+    if (plan.status != SpeedStatus::kOk) return std::nullopt;
+    return std::move(plan.plan);
+  }
+
   // The comfortable profile along the whole path as one more candidate profile: kept when it
   // passes P_c inside the window [T_lo, T_hi] at v_c,min or faster, costed by eq. 16.a on its
   // motion up to P_c like the quintics.
   std::optional<SolvedProfile> ComfortToD(std::size_t k, const PointOption& o,
                                           const SpeedNormalisation& norm) const {
+    if (!o.path->comfort) return std::nullopt;
     const SpeedProblem& p = o.problem;
-    const Path& path = o.path->path;
-    // standing, the motion sets off from rest (and may wait before it does, below)
-    const bool standing = Standing(p);
-    SpeedPlanResult plan =
-        PlanComfortProfile(standing ? 0.0 : p.v0, standing ? 0.0 : p.a0, path.length(),
-                           Curvature(path, 0.0, path.length()), FreeSpeed(), opt.speed.limits);
-    if (plan.status != SpeedStatus::kOk) return std::nullopt;
-    double t_e = TimeAtStation(plan.plan, p.length);
-    // rather than a quintic that crawls to a late T_e
-    if (t_e < p.t_lo && standing) {
-      plan.plan = Delayed(plan.plan, p.t_lo - t_e);
+    SolvedProfile s{k, {}, *o.path->comfort};
+    double t_e = TimeAtStation(*s.to_d, p.length);
+    // standing, wait for the window rather than crawl along a quintic to a late T_e
+    if (t_e < p.t_lo && Standing(p.v0, p.a0)) {
+      s.to_d = Delayed(*s.to_d, p.t_lo - t_e);
       t_e = p.t_lo;
     }
     if (!(t_e >= p.t_lo && t_e <= p.t_hi)) return std::nullopt;
-    SolvedProfile s{k, {}, std::move(plan.plan)};
     s.r.status = SpeedStatus::kOk;
     s.r.t_e = t_e;
     s.r.v_end = s.to_d->At(t_e).v;
@@ -717,7 +728,7 @@ struct IcmpPlanner::Impl {
   }
 
   // The ego stands (a comfortable profile may then start later).
-  static bool Standing(const SpeedProblem& p) { return p.v0 < 0.05 && std::abs(p.a0) < 0.3; }
+  static bool Standing(double v0, double a0) { return v0 < 0.05 && std::abs(a0) < 0.3; }
 
   // `plan` after `delay` seconds standing at its start.
   static SpeedPlan Delayed(const SpeedPlan& plan, double delay) {
@@ -732,14 +743,12 @@ struct IcmpPlanner::Impl {
   // A comfortable motion from standstill that failed on an obstacle still in its lane or on
   // TTC: how much later it should set off (0: no repair), within the window.
   double RepairDelay(const SpeedProblem& p, const SolvedProfile& s, const Rejection& why) const {
-    if (!s.to_d || !Standing(p)) return 0.0;
+    if (!s.to_d || !Standing(p.v0, p.a0)) return 0.0;
     double delay = 0.0;
     if (why.reason == RejectReason::kPetToObstacle) delay = why.b + opt.t_pet_min_s - why.a + 0.1;
     if (why.reason == RejectReason::kTtcBelowMin) delay = 0.5;
     return s.r.t_e + delay <= p.t_hi ? std::max(delay, 0.0) : 0.0;
   }
-
-  double FreeSpeed() const { return std::min(opt.max_speed_mps, opt.speed.limits.v_max); }
 
   // One profile through the checks: arrival repaired for obstacles (later) and later vehicles
   // (earlier), the exit profile to D, then order, drivability and TTC on the whole plan. True
@@ -826,7 +835,7 @@ struct IcmpPlanner::Impl {
     const CurvatureTable exit_curvature = Curvature(o.path->path, lp, o.path->path.length());
     const SpeedPlanResult exit = opt.speed_to_d == SpeedToD::kComfort
                                      ? PlanComfortProfile(r.v_end, 0.0, exit_len, exit_curvature,
-                                                          FreeSpeed(), opt.speed.limits)
+                                                          opt.max_speed_mps, opt.speed.limits)
                                      : PlanExitSpeed(r.v_end, exit_len, opt.exit_speed_mps,
                                                      exit_curvature, opt.speed.limits);
     if (exit.status != SpeedStatus::kOk) {
@@ -1053,17 +1062,15 @@ struct IcmpPlanner::Impl {
     return {Rebased(stop.plan, path, s_ego, snap.t), stop.status == SpeedStatus::kOk};
   }
 
-  // `plan` (stations from 0) sampled along `path` from station s0 at time t0, holding 3 s.
-  static Trajectory Rebased(const SpeedPlan& plan, const Path& path, double s0, double t0) {
-    Trajectory traj = SampleTrajectory(plan, path, t0, kPlanDt, 3.0);
-    for (auto& p : traj.points) {
-      p.s += s0;
-      const PathPoint q = path.At(p.s);
-      p.position = q.position;
-      p.yaw = q.heading;
-      p.curvature = q.curvature;
-    }
-    return traj;
+  // `plan` (stations from 0) sampled along `path` from station s0 at time t0, holding `hold`
+  // seconds after its end (stations clamped to the path).
+  static Trajectory Rebased(const SpeedPlan& plan, const Path& path, double s0, double t0,
+                            double hold = 3.0) {
+    return SampleAlongPath(path, t0, t0 + plan.duration() + hold, kPlanDt, [&](double t) {
+      MotionSample m = plan.At(t);
+      m.s = std::min(m.s + s0, path.length());
+      return m;
+    });
   }
 
   // Continue and clear along the previous plan's path with the comfortable profile from the
@@ -1077,14 +1084,9 @@ struct IcmpPlanner::Impl {
     const SpeedLimits& lim = opt.speed.limits;
     const SpeedPlanResult plan = PlanComfortProfile(
         std::max(c.snap.ego.speed, 0.0), Bound(c.a0, lim.a_min, lim.a_max), path.length() - s0,
-        Curvature(path, s0, path.length()), FreeSpeed(), lim);
+        Curvature(path, s0, path.length()), opt.max_speed_mps, lim);
     if (plan.status != SpeedStatus::kOk) return std::nullopt;
-    return SampleAlongPath(path, c.snap.t, c.snap.t + plan.plan.duration() + 1.0, kPlanDt,
-                           [&](double t) {
-                             MotionSample m = plan.plan.At(t);
-                             m.s = std::min(m.s + s0, path.length());
-                             return m;
-                           });
+    return Rebased(plan.plan, path, s0, c.snap.t, 1.0);
   }
 
   // Standing at station s of `path` for 3 s from t.
