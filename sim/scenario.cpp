@@ -19,6 +19,7 @@ std::vector<std::string> Scenario::Validate() const {
   }
   for (const auto& e : intersection.Validate()) add("intersection." + e);
   for (const auto& e : traffic.Validate(intersection.oncoming_lanes)) add("traffic." + e);
+  for (const auto& e : signal.Validate()) add("signal." + e);
   // the rules the ego and the planners check before a run, so that a valid scenario runs
   for (const auto& e : ego.vehicle.Validate()) add("ego.vehicle." + e);
   for (const auto& e : planner.icmp.path.Validate()) add("planner.icmp.path." + e);

@@ -12,6 +12,7 @@
 #include "planner/icmp/icmp_planner.h"
 #include "vehicles/vehicle_params.h"
 #include "world/intersection.h"
+#include "world/signal.h"
 #include "world/traffic.h"
 
 namespace turnlab::sim {
@@ -83,6 +84,7 @@ struct Scenario {
   double duration_s = 60.0;  // [s] simulated time before a timeout
   world::IntersectionParams intersection;
   world::TrafficParams traffic;
+  world::SignalPlan signal;
   EgoSpec ego;
   PlannerSpec planner;
   SimulationSpec simulation;
@@ -97,6 +99,7 @@ struct Scenario {
       duration_s);
     v.Section("intersection", "geometry of the intersection", intersection);
     v.Section("traffic", "oncoming traffic", traffic);
+    v.Section("signal", "fixed-time two-phase signal (off by default)", signal);
     v.Section("ego", "the ego vehicle and its start", ego);
     v.Section("planner", "the left-turn planner", planner);
     v.Section("simulation", "time steps", simulation);

@@ -414,8 +414,8 @@ TEST(ScenarioLoaderErrors, KeyWithoutItsUnitSuffixSuggestsTheField) {
 
 TEST(ScenarioLoaderErrors, UnknownKeyWithoutNeighbourListsTheKnownKeys) {
   ExpectError("name: a\n\nwhatever: 3\n", 3, "whatever",
-              "unknown key; expected one of name, seed, duration_s, intersection, traffic, ego, "
-              "planner, simulation");
+              "unknown key; expected one of name, seed, duration_s, intersection, traffic, "
+              "signal, ego, planner, simulation");
 }
 
 TEST(ScenarioLoaderErrors, UnknownNestedKeyFromFile) {
@@ -769,7 +769,7 @@ TEST(ScenarioLoaderErrors, EveryFieldErrorIsReportedInFileOrder) {
               "many.yaml:2: ego.speed_mps = -1: expected a number in [0, 20]\n"
               "many.yaml:3: seed = x: expected an integer in [0, 2147483647]\n"
               "many.yaml:4: bogus: unknown key; expected one of name, seed, duration_s, "
-              "intersection, traffic, ego, planner, simulation");
+              "intersection, traffic, signal, ego, planner, simulation");
   }
 }
 
