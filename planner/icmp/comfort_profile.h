@@ -1,16 +1,18 @@
 // The fastest comfortable speed profile along a path (docs/design.md, ICMP step 6, "speed to
-// D"): from (v_0, a_0) over `length` metres, constant-jerk pieces (speed and acceleration
-// continuous) that track the speed envelope
-//   v_env(s) = min over s' >= s of sqrt(v_lim(s')^2 + 2 b (s' - s)),
+// D"): from (v_0, a_0) over `length` metres, constant-jerk pieces of 0.1 s (speed and
+// acceleration continuous) under the envelope
 //   v_lim(s) = min(v_free, sqrt(f_lat a_lat,max / kappa(s))),
-// so the car brakes late for a curve, at b = f_brake |a_min|, and accelerates out to the free
-// speed. Each 0.1 s piece asks for a_des = clamp((v_env(s + v t_look) - v) / t_resp, ...) and
-// moves the acceleration toward it within the jerk bounds; t_look covers the time the jerk limit
-// needs to turn the acceleration round. The profile is re-checked: speed, acceleration and the
-// lateral bound v^2 |kappa| <= a_lat,max on a 0.05 s grid.
+//   v_env(s) = min(v_lim(s), ahead of each drop of v_lim: the brake at b = f_brake |a_min|
+//              that meets the drop's speed with the brake released at the jerk share),
+// so the car brakes late for a curve, meets it at its speed rather than still braking into it,
+// and accelerates out to the free speed. Each piece takes the largest jerk of a grid after
+// which the comfortable brake (jerk down to -b, then -b) still keeps the speed under v_env: the
+// state is then one from which some motion stays within the limits. The profile is re-checked:
+// speed, acceleration and the lateral bound v^2 |kappa| <= a_lat,max on a 0.05 s grid.
 //
 // The ICMP uses it for the motion after P_c (the exit, from the quintic's end speed with
-// s''(T_e) = 0) and, as one more candidate profile in cost order, for the whole motion to D.
+// s''(T_e) = 0), as one more candidate profile in cost order for the whole motion to D, and
+// to clear a zone along the previous plan's path.
 #pragma once
 
 #include "planner/icmp/quintic_speed.h"

@@ -68,6 +68,20 @@ TEST(ComfortProfile, BrakesLateForTheCurveAndAcceleratesOut) {
   EXPECT_LT(r.plan.duration(), 1.2 * t_min) << "minimum " << t_min;
 }
 
+TEST(ComfortProfile, MeetsTheCurveAtItsSpeedWithTheBrakeReleased) {
+  const SpeedLimits lim;
+  const SpeedPlanResult r = PlanComfortProfile(8.0, 0.0, 95.0, Turn(), 12.0, lim);
+  ASSERT_EQ(r.status, SpeedStatus::kOk) << r.message;
+  // the envelope keeps 5 % of a_lat,max in hand: the curve's speed is sqrt(0.95 a_lat / kappa);
+  // braking into the arc at -b and releasing there would lose b^2 / (2 j) = 1.3 m/s in it
+  const double v_curve = std::sqrt(0.95 * lim.a_lat_max / 0.086);
+  const double t_in = TimeAtStation(r.plan, 45.0);
+  EXPECT_GT(r.plan.At(t_in).a, -0.3) << "still braking at the arc";
+  for (double t = t_in; t <= TimeAtStation(r.plan, 65.0); t += 0.05) {
+    EXPECT_GT(r.plan.At(t).v, v_curve - 0.1) << "t " << t;
+  }
+}
+
 TEST(ComfortProfile, RejectsWhatItCannotDo) {
   const SpeedLimits lim;
   // a curve 3 m ahead at 12 m/s cannot be braked for within a_min
