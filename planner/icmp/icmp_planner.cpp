@@ -727,8 +727,10 @@ struct IcmpPlanner::Impl {
     return s;
   }
 
-  // The ego stands (a comfortable profile may then start later).
-  static bool Standing(double v0, double a0) { return v0 < 0.05 && std::abs(a0) < 0.3; }
+  // The ego stands and is not setting off (a comfortable profile may then start later). An ego
+  // that the last plan has begun to set off (a0 > 0) continues from its state: planning it from
+  // rest again each cycle would have the controller brake it back to rest each time.
+  static bool Standing(double v0, double a0) { return v0 < 0.05 && a0 > -0.3 && a0 < 0.05; }
 
   // `plan` after `delay` seconds standing at its start.
   static SpeedPlan Delayed(const SpeedPlan& plan, double delay) {

@@ -70,5 +70,22 @@ TEST(IcmpPlanner, CreepingAndStillAcceleratingAtTheZoneEdgeItStandsRatherThanCro
   }
 }
 
+TEST(IcmpPlanner, AnEgoSettingOffContinuesItsStartInsteadOfStartingAgainFromRest) {
+  const HoldScene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  // at the hold point on an empty road, 0.1 s into a start: 1 cm/s, accelerating at 0.2 m/s^2.
+  // Planned again from rest, the plan would ask for 0 m/s now and the controller would brake the
+  // car back to rest, every cycle
+  PlanningSnapshot snap =
+      testing::EgoOnNominalPath(s, 10.0, s.x.hold_s(s.options.hold_margin_m), 0.01);
+  snap.ego.accel = 0.2;
+  const PlanResult r = planner.Plan(snap);
+  ASSERT_EQ(r.decision, PlanDecision::kGo) << r.message;
+  ASSERT_GE(r.trajectory.points.size(), 2u);
+  EXPECT_NEAR(r.trajectory.points.front().speed, 0.01, 1e-3);
+  EXPECT_NEAR(r.trajectory.points.front().accel, 0.2, 0.05);
+  EXPECT_GT(r.trajectory.points[1].speed, 0.02);
+}
+
 }  // namespace
 }  // namespace turnlab::planner
