@@ -745,9 +745,9 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
     }
     return worst;
   };
-  const double alpha =
-      MinimiseScalar(curvature_rate, std::max(beta_min, 0.1 * exit_chord), exit_chord, 6, 12);
-  const ExitCandidate ex = exit_solver.Solve(alpha);
+  const double alpha_lo = std::max(beta_min, 0.1 * exit_chord);
+  const double alpha = MinimiseScalar(curvature_rate, alpha_lo, exit_chord, 6, 12);
+  ExitCandidate ex = exit_solver.Solve(alpha);
   if (!ex.found) {
     res.status = PathStatus::kInfeasible;
     res.message = "no exit segment found";
@@ -755,6 +755,28 @@ BezierPathResult PlanBezierPath(const BezierPathRequest& req, const BezierPathOp
   }
   res.exit = ex.Curve();
   res.exit_max_curvature = ScanCurvature(res.exit, o.check_samples).max_abs;
+  if (res.exit_max_curvature > kmax) {
+    // that handle bends the exit past kappa_max (an exit from a P_c early in the turn must
+    // unwind the approach's curvature): the handle of a grid that keeps kappa <= kappa_max
+    // with the least curvature rate, else the one with the least curvature
+    constexpr int kHandles = 16;
+    double best_rate = std::numeric_limits<double>::infinity();
+    double best_kappa = res.exit_max_curvature;
+    for (int i = 0; i <= kHandles; ++i) {
+      const double a = alpha_lo + (exit_chord - alpha_lo) * i / kHandles;
+      const ExitCandidate c = exit_solver.Solve(a);
+      if (!c.found) continue;
+      const BezierCurve curve = c.Curve();
+      const double k = ScanCurvature(curve, o.check_samples).max_abs;
+      const double rate = k <= kmax ? curvature_rate(a) : std::numeric_limits<double>::infinity();
+      if (rate < best_rate || (!std::isfinite(best_rate) && k < best_kappa)) {
+        best_rate = rate;
+        best_kappa = k;
+        res.exit = curve;
+        res.exit_max_curvature = k;
+      }
+    }
+  }
   res.max_curvature = std::max(res.approach_max_curvature, res.exit_max_curvature);
 
   // path: approach then exit, stations continuous

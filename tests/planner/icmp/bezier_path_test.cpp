@@ -203,6 +203,28 @@ TEST(BezierPath, ExitSegmentIsG2AtTheConflictPoint) {
   EXPECT_NEAR(r.path.CurvatureAt(r.conflict_station), r.conflict_curvature, 1e-9);
 }
 
+TEST(BezierPath, AnExitFromEarlyInTheTurnKeepsToTheBoundWithAnotherHandle) {
+  // from the south edge of the default box to a lane-0 point 4 m before its nominal crossing,
+  // with the turn's tangent there: the handle of least curvature rate bends the exit to
+  // kappa 0.234 > 0.225; another handle keeps it within the bound
+  BezierPathRequest r;
+  r.start = {2.75, -11.5};
+  r.start_heading = kPi / 2;
+  r.initial_curvature = 0.0;
+  r.conflict_point = {-2.75, -3.95};
+  r.conflict_heading = 2.287320;
+  r.destination = {-25.5, 2.75};
+  r.exit_heading = kPi;
+  const BezierPathOptions o;
+  const BezierPathResult res = PlanBezierPath(r, o);
+  ASSERT_EQ(res.status, PathStatus::kOk) << res.message;
+  EXPECT_LE(res.exit_max_curvature, o.max_curvature);
+  EXPECT_LE(res.path.MaxAbsCurvature(), o.max_curvature + 1e-9);
+  // still G1 at P_c
+  const double s_c = res.conflict_station;
+  EXPECT_NEAR(AngleDiff(res.path.HeadingAt(s_c + 0.05), res.path.HeadingAt(s_c - 0.05)), 0.0, 0.02);
+}
+
 TEST(BezierPath, InitialCurvatureIsHonoured) {
   for (double k0 : {-0.05, 0.0, 0.03, 0.1}) {
     BezierPathRequest q = LeftTurn();
