@@ -1091,6 +1091,53 @@ struct IcmpPlanner::Impl {
     return Rebased(plan.plan, path, s0, c.snap.t, 1.0);
   }
 
+  // Inside a conflict zone, clearing: when continuing along `along` would cross a lane the ego has
+  // not entered yet within t_PET of a vehicle predicted there, a stop short of that lane's zone, if
+  // the car can make it (it then waits in the lane it is in, where the drivers behind brake for it,
+  // rather than cross in front).
+  std::optional<Trajectory> HoldBeforeNextLane(const Cycle& c, const Trajectory& along) const {
+    if (along.empty()) return std::nullopt;
+    const Path& path = along.path;
+    const double s0 = path.Project(c.snap.ego.position).s;
+    const std::vector<LaneCrossing> lanes = Sweep(path, 0.0);
+    const TrafficPrediction pred = PredictTraffic(c.snap, opt.prediction_idm, 0,
+                                                  opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
+    double next_in = kInf;
+    bool threatened = false;
+    constexpr double kGap = 0.3;  // [m] the footprint waits this far short of the lane's zone
+    for (std::size_t l = 0; l < lanes.size(); ++l) {
+      // lanes not yet entered (a footprint waiting at a zone's edge has not entered it)
+      if (!lanes[l].crosses || c.cleared[l] || s0 > lanes[l].ego_in - kGap + 0.1) continue;
+      next_in = std::min(next_in, lanes[l].ego_in);
+      const double t_in = along.TimeAtStation(lanes[l].ego_in);
+      const double t_out = along.TimeAtStation(lanes[l].ego_out);
+      for (const int i : c.relevant) {
+        const OncomingObservation& v = c.snap.vehicles[i];
+        if (v.lane != static_cast<int>(l)) continue;
+        const double v_in = pred.TimeAtStation(i, lanes[l].lane_in);
+        const double v_out = pred.TimeAtStation(i, lanes[l].lane_out + v.box.length);
+        if (v_in < t_out + opt.t_pet_min_s && v_out + opt.t_pet_min_s > t_in) threatened = true;
+      }
+    }
+    if (!threatened || !std::isfinite(next_in)) return std::nullopt;
+    const double dist = std::max(next_in - kGap - s0, 0.05);
+    const CurvatureTable curv = CurvatureTable::FromPath(path, s0, s0 + dist + 1.0);
+    SpeedLimits lim = opt.speed.limits;
+    const double v0 = std::max(c.snap.ego.speed, 0.0);
+    SpeedPlanResult stop =
+        PlanComfortableStop(v0, Bound(c.a0, lim.a_min, lim.a_max), dist, curv, lim);
+    if (stop.status != SpeedStatus::kOk) {
+      lim.a_min = -vehicle.max_decel_mps2;
+      lim.jerk_min = -20.0;
+      lim.jerk_max = 20.0;
+      stop = PlanComfortableStop(v0, Bound(c.a0, lim.a_min, lim.a_max), dist, curv, lim);
+    }
+    if (stop.status != SpeedStatus::kOk) {
+      return v0 < 0.1 ? std::optional<Trajectory>(Stand(c.snap.t, path, s0)) : std::nullopt;
+    }
+    return Rebased(stop.plan, path, s0, c.snap.t);
+  }
+
   // Standing at station s of `path` for 3 s from t.
   static Trajectory Stand(double t, const Path& path, double s) {
     Trajectory stand;
@@ -1336,6 +1383,17 @@ struct IcmpPlanner::Impl {
       } else if (!clear.feasible && last_go && !last_plan.empty()) {
         clear.feasible = true;
         clear.trajectory = last_plan;
+      }
+    }
+    if (clear.feasible && checked && c.in_zone) {
+      if (std::optional<Trajectory> hold = HoldBeforeNextLane(c, clear.trajectory)) {
+        r.decision = PlanDecision::kYield;
+        r.trajectory = std::move(*hold);
+        r.message = "inside a conflict zone: hold before the next lane";
+        last_go = false;
+        last_coop = 0;
+        has_last_pc = false;
+        return;
       }
     }
     if (clear.feasible) {

@@ -87,5 +87,27 @@ TEST(IcmpPlanner, AnEgoSettingOffContinuesItsStartInsteadOfStartingAgainFromRest
   EXPECT_GT(r.trajectory.points[1].speed, 0.02);
 }
 
+// The ego inside lane 0's conflict zone at `speed`, one vehicle in lane 1 `arrival` seconds from
+// its zone at 12 m/s.
+PlanningSnapshot InLaneZero(const HoldScene& s, double speed, double arrival) {
+  const world::OncomingLane& lane0 = s.x.oncoming_lanes()[0];
+  PlanningSnapshot snap = testing::EgoOnNominalPath(s, 10.0, lane0.ego_in_s + 1.0, speed);
+  snap.vehicles.push_back(testing::Arriving(s, snap.t, 7, 1, arrival));
+  return snap;
+}
+
+TEST(IcmpPlanner, InsideAZoneItHoldsBeforeTheNextLaneRatherThanCrossInFrontOfAVehicle) {
+  const HoldScene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  const PlanResult r = planner.Plan(InLaneZero(s, 2.0, 1.0));
+  EXPECT_EQ(r.decision, PlanDecision::kYield) << r.message;
+  EXPECT_NE(r.message.find("hold before the next lane"), std::string::npos) << r.message;
+  ASSERT_FALSE(r.trajectory.empty());
+  // the footprint stays out of lane 1's zone and the car ends standing
+  const double zone1 = s.x.oncoming_lanes()[1].ego_in_s;
+  for (const auto& q : r.trajectory.points) EXPECT_LT(q.s, zone1) << "t = " << q.t;
+  EXPECT_NEAR(r.trajectory.points.back().speed, 0.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace turnlab::planner
