@@ -98,6 +98,8 @@ SpeedPlanResult PlanComfortProfile(double v0, double a0, double length,
   // once at -b under the envelope it stays under it (the envelope falls at most at b), so only
   // the ramp to -b is walked (or less, when the car is under every envelope value ahead)
   const auto can_brake = [&](double s, double v, double a) {
+    // easing off from a > 0 peaks at v + a^2 / 2 j_down: under every envelope value ahead, safe
+    if (a > 0.0 && v + a * a / (2.0 * j_down) <= lowest_at(s)) return true;
     constexpr double kDt = 0.1;
     for (int k = 0; k < 200; ++k) {
       if (v > envelope_at(s) + 1e-6) return false;
