@@ -520,8 +520,12 @@ struct IcmpPlanner::Impl {
         w.pcs.push_back(lanes[v.lane].PositionAt(v.s + d));
       }
     } else {
-      const double s_mid = lanes[lanes.size() / 2].ego_cross_s;
-      w.pcs.push_back(x.nominal_path().PositionAt(std::max(s_mid, c.ego_s + 2.0 * opt.min_lead_m)));
+      // no cooperating vehicle: P_c where the turn has crossed every oncoming lane, so eq. 16.a
+      // weighs the time of the whole crossing (through the middle lane's crossing, a quintic
+      // reaching it with almost no jerk beat the comfortable motion, which braked for the
+      // turn's peak first: 9.38 s of free flow against 8.58 s now)
+      const double s_end = lanes.back().ego_cross_s;
+      w.pcs.push_back(x.nominal_path().PositionAt(std::max(s_end, c.ego_s + 2.0 * opt.min_lead_m)));
     }
     const Vec2 h = Heading(c.snap.ego.yaw);
     std::erase_if(w.pcs,

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -58,6 +59,24 @@ TEST_F(CliTest, FreeFlowPrintsTheLeastTimeAndEachPlannersRatio) {
   }
   EXPECT_NE(r.output.find("x the least time"), std::string::npos) << r.output;
   EXPECT_EQ(Cli("free-flow /nonexistent.yaml").exit_code, 2);
+}
+
+TEST_F(CliTest, OnTheEmptyRoadTheIcmpIsTheFastestAndWithin15PercentOfTheLeastTime) {
+  const Result r = Cli("free-flow embedded:default");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto time_of = [&](const std::string& planner) {
+    const std::smatch m = [&] {
+      std::smatch found;
+      std::regex_search(r.output, found, std::regex("  " + planner + " +([0-9.]+) s, ([0-9.]+) x"));
+      return found;
+    }();
+    EXPECT_EQ(m.size(), 3u) << planner << " in " << r.output;
+    return m.size() == 3 ? std::pair{std::stod(m[1]), std::stod(m[2])} : std::pair{0.0, 0.0};
+  };
+  const auto [icmp, icmp_ratio] = time_of("icmp");
+  EXPECT_LE(icmp_ratio, 1.15) << r.output;
+  EXPECT_LT(icmp, time_of("pf").first) << r.output;
+  EXPECT_LT(icmp, time_of("gap").first) << r.output;
 }
 
 TEST_F(CliTest, ShippedScenariosValidate) {
