@@ -390,6 +390,7 @@ void Validate(const MetricsOptions& o) {
   require(o.sg_order >= 2, "sg_order must be >= 2 (the jerk is the second derivative)");
   require(o.jerk_rate_hz > 0.0, "jerk_rate_hz must be > 0");
   require(o.ttc_horizon_s > 0.0 && o.ttc_inflate_m >= 0.0, "TTC horizon > 0 and inflate >= 0");
+  require(o.far_line_m >= 0.0 && std::isfinite(o.far_line_m), "far_line_m must be >= 0");
 }
 
 double Percentile(std::vector<double> v, double p) {
@@ -469,6 +470,22 @@ ConfusionCounts CountPredictions(const std::vector<PredictionRecord>& records,
   return c;
 }
 
+std::string PhaseAtFirstZone(const world::SignalPlan& plan, double first_zone_t) {
+  if (!plan.enabled || first_zone_t < 0.0) return "none";
+  return std::string(world::PhaseName(plan.StateAt(first_zone_t).phase));
+}
+
+double TimeAtStation(const std::vector<EgoSample>& ego, double station) {
+  for (std::size_t i = 0; i < ego.size(); ++i) {
+    if (ego[i].path_s < station) continue;
+    if (i == 0) return ego[0].state.t;
+    const EgoSample &a = ego[i - 1], &b = ego[i];
+    const double w = (station - a.path_s) / (b.path_s - a.path_s);
+    return a.state.t + w * (b.state.t - a.state.t);
+  }
+  return kNaN;
+}
+
 RunMetrics ComputeMetrics(const RunLog& log, const MetricsOptions& options) {
   Validate(options);
   RunMetrics m;
@@ -492,6 +509,10 @@ RunMetrics ComputeMetrics(const RunLog& log, const MetricsOptions& options) {
   m.crossed = log.travel_time >= 0.0;
   m.timed_out = log.status == RunStatus::kTimeout;
   m.travel_time_s = m.crossed ? log.travel_time : log.scenario.duration_s;
+  m.travel_time_far_s = TimeAtStation(log.ego, inter.exit_line_s() + options.far_line_m);
+  if (std::isnan(m.travel_time_far_s) && log.status != RunStatus::kCompleted) {
+    m.travel_time_far_s = log.scenario.duration_s;  // censored like travel_time_s
+  }
 
   // filtered speed, acceleration, jerk and yaw rate from t = 0 to the exit (or the end)
   const double dt = log.scenario.simulation.physics_dt_s;
@@ -576,6 +597,8 @@ RunMetrics ComputeMetrics(const RunLog& log, const MetricsOptions& options) {
     if (t >= 0.0 && (m.first_zone_t < 0.0 || t < m.first_zone_t)) m.first_zone_t = t;
   }
   m.predictions = Predictions(log, m.pets, lane_entry, m.first_zone_t);
+  m.turn_phase = PhaseAtFirstZone(log.scenario.signal, m.first_zone_t);
+  if (m.turn_phase != "none") m.turn_cycle_s = log.scenario.signal.CycleTime(m.first_zone_t);
   m.pred = CountPredictions(m.predictions, &PredictionRecord::actual);
   m.pred_order = CountPredictions(m.predictions, &PredictionRecord::order_actual);
   return m;
@@ -625,9 +648,15 @@ std::vector<MetricColumn> RunMetrics::Columns() const {
   };
 }
 
+std::vector<MetricColumn> RunMetrics::SignalColumns() const {
+  return {{"travel_time_far_s", travel_time_far_s, false}, {"turn_cycle_s", turn_cycle_s, false}};
+}
+
 std::string MetricsJson(const RunMetrics& m) {
   Json j;
-  for (const MetricColumn& c : m.Columns()) {
+  std::vector<MetricColumn> columns = m.Columns();
+  for (const MetricColumn& c : m.SignalColumns()) columns.push_back(c);
+  for (const MetricColumn& c : columns) {
     if (c.count) {
       j[c.name] = static_cast<long long>(c.value);  // counts and flags as JSON integers
     } else {
@@ -645,6 +674,7 @@ std::string MetricsJson(const RunMetrics& m) {
                     {"vehicle_exit_s", Num(p.vehicle_exit)},
                     {"area_m2", Num(p.area_m2)}});
   }
+  j["turn_phase"] = m.turn_phase;
   j["pets"] = pets;
   Json preds = Json::array();
   for (const PredictionRecord& r : m.predictions) {

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "sim/run_log.h"
+#include "world/signal.h"
 
 namespace turnlab::eval {
 
@@ -40,6 +41,7 @@ struct MetricsOptions {
   double jerk_threshold_mps3 = 1.0;  // [m/s^3] |jerk| above this counts in jerk_share_over_1
   double ttc_horizon_s = 5.0;        // [s] eq. 18 look-ahead
   double ttc_inflate_m = 0.2;        // [m] eq. 18 box inflation
+  double far_line_m = 50.0;          // [m] past the exit line D: the end of travel_time_far_s
 };
 
 /// PET of one oncoming vehicle whose swept footprint meets the ego's.
@@ -95,6 +97,15 @@ struct RunMetrics {
   double travel_time_s = 0.0;  // [s] exit-line crossing, or the run duration when it did not
   bool crossed = false;        // the ego crossed the exit line
   bool timed_out = false;      // the run ended by timeout
+  // travel time to the far line, far_line_m past D along the nominal path (docs/metrics.md):
+  // when the ego's reference point reached it; the run duration when the run ended (timeout,
+  // collision, error) before it did; NaN when the run completed but its record stops short of
+  // the line (simulation.run_out_m below far_line_m, or an exit leg too short)
+  double travel_time_far_s = std::numeric_limits<double>::quiet_NaN();  // [s]
+  // the signal when the ego's footprint first entered its first conflict zone (first_zone_t):
+  // "green", "yellow", "red" (all-red included) or "none" (no signal, or never entered)
+  std::string turn_phase = "none";
+  double turn_cycle_s = std::numeric_limits<double>::quiet_NaN();  // [s] cycle time then
   // jerk (10 Hz samples of the filtered signal from t = 0 to the exit)
   double jerk_mean = std::numeric_limits<double>::quiet_NaN();          // [m/s^3]
   double jerk_sd = std::numeric_limits<double>::quiet_NaN();            // [m/s^3] sample SD (n - 1)
@@ -127,7 +138,18 @@ struct RunMetrics {
   /// The scalar metrics as CSV-ready columns, in a fixed order (docs/metrics.md): booleans 0/1,
   /// missing values NaN.
   std::vector<MetricColumn> Columns() const;
+  /// The signal metrics (travel_time_far_s, turn_cycle_s), apart from Columns() so that the
+  /// columns of studies without a signal keep their order; turn_phase is a string beside them.
+  std::vector<MetricColumn> SignalColumns() const;
 };
+
+/// The phase of `plan` at the ego's first entry into a conflict zone at `first_zone_t` [s]:
+/// "none" when the plan is off or first_zone_t < 0 (never entered).
+std::string PhaseAtFirstZone(const world::SignalPlan& plan, double first_zone_t);
+
+/// First time [s] at which the recorded station path_s reaches `station` [m] (linear between
+/// samples), or NaN when it never does.
+double TimeAtStation(const std::vector<sim::EgoSample>& ego, double station);
 
 /// Summary statistics of per-cycle planner times [ms].
 struct TimingStats {

@@ -233,6 +233,10 @@ std::string SummaryJson(const RunLog& log) {
   double max_speed = 0.0;
   for (const auto& e : log.ego) max_speed = std::max(max_speed, e.state.speed);
   ego["max_speed_mps"] = max_speed;
+  // the signal metrics of eval/metrics.h, also under "metrics" (none / null when unscored)
+  const Json metrics = Json::parse(eval::MetricsJson(log));  // eval/metrics.h, docs/metrics.md
+  ego["turn_phase"] = metrics.value("turn_phase", std::string("none"));
+  ego["travel_time_far_s"] = metrics.value("travel_time_far_s", Json(nullptr));
   j["ego"] = ego;
   Json collisions = Json::array();
   for (const auto& c : log.collisions) {
@@ -268,7 +272,7 @@ std::string SummaryJson(const RunLog& log) {
                        {"noncompliant", d.traits.noncompliant}});
   }
   j["drivers"] = drivers;
-  j["metrics"] = Json::parse(eval::MetricsJson(log));  // eval/metrics.h, docs/metrics.md
+  j["metrics"] = metrics;
   j["tracking"] = Json::parse(eval::TrackingJson(eval::ComputeTracking(log)));
   RoundJsonNumbers(j);  // 11.37, not 11.370000000000001 (common/format.h)
   return j.dump(2) + "\n";

@@ -34,6 +34,14 @@ std::vector<std::string> Scenario::Validate() const {
   if (std::abs(rec - std::round(rec)) > 1e-9) {
     add("simulation.record_dt_s: expected a whole multiple of physics_dt_s");
   }
+  // the run-out stays on the exit leg: it continues exit_length_m - crosswalk_width_m past D
+  constexpr double kRunOutMargin = 5.0;  // [m] of exit leg left beyond the run-out's end
+  if (simulation.run_out_m > 0.0 &&
+      simulation.run_out_m + kRunOutMargin >
+          intersection.exit_length_m - intersection.crosswalk_width_m) {
+    add("simulation.run_out_m: expected at most intersection.exit_length_m - "
+        "intersection.crosswalk_width_m - 5 m (the exit leg past the exit line D)");
+  }
   if (ego.distance_to_stop_line_m > intersection.approach_length_m - ego.vehicle.length_m) {
     errors.push_back(
         "ego.distance_to_stop_line_m: expected at most the approach length less "

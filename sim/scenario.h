@@ -63,6 +63,12 @@ struct SimulationSpec {
   // (docs/tracking.md); off by default: the Bullet rollout of every plan makes the default run
   // ~50x slower (bench/sim_bench: 11x real time instead of 560x)
   bool check_drivability = false;
+  // after the ego crosses the exit line D the run may go on for run_out_m along the exit lane,
+  // the planner's task done: the ego follows the fastest profile under the run-out limits
+  // (travel_time_far_s of eval/metrics.h needs 50 m); 0 ends the run at D
+  double run_out_m = 0.0;           // [m] past D
+  double run_out_speed_mps = 13.9;  // [m/s] speed limit of the run-out
+  double run_out_accel_mps2 = 1.5;  // [m/s^2] acceleration of the run-out
 
   template <class V>
   void VisitFields(V&& v) {
@@ -74,6 +80,14 @@ struct SimulationSpec {
     v(FieldInfo{"check_drivability", "",
                 "check every new plan with both vehicle models (kinematic, Bullet rollout)"},
       check_drivability);
+    v(FieldInfo{"run_out_m", "m",
+                "drive on this far past the exit line D before the run ends (0: end at D)",
+                Range::Closed(0.0, 190.0)},
+      run_out_m);
+    v(FieldInfo{"run_out_speed_mps", "m/s", "speed limit after D", Range::Closed(1.0, 30.0)},
+      run_out_speed_mps);
+    v(FieldInfo{"run_out_accel_mps2", "m/s^2", "acceleration after D", Range::Closed(0.1, 5.0)},
+      run_out_accel_mps2);
   }
 };
 

@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "common/random.h"
 #include "planner/drivability.h"
+#include "planner/path_speed_profile.h"
 #include "vehicles/bullet_world.h"
 #include "vehicles/tracking_controller.h"
 #include "world/traffic.h"
@@ -72,12 +73,19 @@ class Run {
         Finish(RunStatus::kError, t, "non-finite ego state at t = " + std::to_string(t) + " s");
         return;
       }
-      if (k % plan_every == 0) PlanCycle(t, ego);
+      if (k % plan_every == 0 && !running_out_) PlanCycle(t, ego);
       if (k % record_every == 0) Record(t);
       RecordEgo(ego);
-      if (Crossed(ego)) {
+      if (!running_out_ && Crossed(ego)) {
         log_.travel_time = t;
-        Finish(RunStatus::kCompleted, t, "ego crossed the exit line");
+        if (scenario_.simulation.run_out_m <= 0.0) {
+          Finish(RunStatus::kCompleted, t, "ego crossed the exit line");
+          return;
+        }
+        StartRunOut(t, ego);
+      }
+      if (running_out_ && path_s_ >= intersection_.exit_line_s() + scenario_.simulation.run_out_m) {
+        Finish(RunStatus::kCompleted, t, "ego crossed the exit line and ran out");
         return;
       }
       if (k == steps) break;
@@ -92,7 +100,9 @@ class Run {
       }
       Observe(ego_->state());
     }
-    Finish(RunStatus::kTimeout, scenario_.duration_s, "the ego did not cross within duration_s");
+    Finish(RunStatus::kTimeout, scenario_.duration_s,
+           running_out_ ? "the ego did not finish its run-out within duration_s"
+                        : "the ego did not cross within duration_s");
   }
 
   void Finish(RunStatus status, double t, std::string message) {
@@ -210,6 +220,18 @@ class Run {
     return ego.position.x <= d.x && ego.position.y > 0.0;
   }
 
+  // past D the planner is done: the fastest profile along the exit lane (simulation.run_out_m)
+  void StartRunOut(double t, const VehicleState& ego) {
+    const SimulationSpec& sim = scenario_.simulation;
+    const planner::PathSpeedLimits limits{sim.run_out_speed_mps, 2.5, sim.run_out_accel_mps2, 2.0};
+    plan_ = planner::PlanResult{};
+    plan_.decision = planner::PlanDecision::kGo;
+    plan_.trajectory =
+        planner::FastestAlongPath(intersection_.nominal_path(), path_s_, std::max(ego.speed, 0.0),
+                                  limits, t, scenario_.duration_s - t + 1.0);
+    running_out_ = true;
+  }
+
   void ApplyControls(const VehicleState& ego, double dt) {
     if (plan_.trajectory.empty()) {
       ego_->SetControls({-scenario_.ego.vehicle.max_decel_mps2 / 2.0, 0.0});
@@ -267,6 +289,7 @@ class Run {
   Trajectory last_checked_;
   world::EgoHistory history_;
   double path_s_ = 0.0;
+  bool running_out_ = false;           // past D, on the run-out profile
   std::map<int, int> boxes_;           // vehicle id -> Bullet box id
   std::map<int, int> box_to_vehicle_;  // Bullet box id -> vehicle id
   std::map<int, bool> interacted_;

@@ -610,6 +610,12 @@ RunRecord MakeRunRecord(const StudyRun& run, const RunLog& log) {
   for (const auto& [name, value] : ComputeTracking(log).Columns()) {
     r.row.emplace_back(name == "samples" ? "tracking_samples" : name, ResultValue(value));
   }
+  // the signal's columns last, so that studies without one keep every earlier column
+  r.row.emplace_back("signal", log.scenario.signal.enabled ? "1" : "0");
+  r.row.emplace_back("turn_phase", m.turn_phase);
+  for (const auto& [name, value, count] : m.SignalColumns()) {
+    r.row.emplace_back(name, ResultValue(value));
+  }
   const double dt = 1.0 / MetricsOptions{}.jerk_rate_hz;
   for (std::size_t i = 0; i < m.jerk_samples.size(); ++i) {
     r.jerk.emplace_back(static_cast<double>(i) * dt, m.jerk_samples[i]);

@@ -138,6 +138,61 @@ std::vector<std::string> FlowGroups(const std::vector<RunRecord>& records) {
   return out;
 }
 
+// Percent of `part` in `whole`, "–" when whole is 0.
+std::string Percent(int part, int whole) {
+  return whole > 0 ? FormatCell(100.0 * part / whole, 0) : "–";
+}
+
+// The signal table (docs/metrics.md): per flow and planner, the phase of the turns and the
+// travel time to the far line; empty when no run had a signal.
+std::string SignalTable(const std::vector<std::string>& planners,
+                        const std::vector<RunRecord>& records) {
+  if (std::none_of(records.begin(), records.end(),
+                   [](const RunRecord& r) { return Get(r, "signal") == "1"; })) {
+    return {};
+  }
+  std::set<double> flows;
+  for (const auto& r : records) {
+    if (Get(r, "signal") == "1") flows.insert(Number(r, "flow_rate_vph"));
+  }
+  std::string out =
+      "## Signal: phase of the turns\n\n"
+      "Runs with a signal. Turns: runs in which the ego entered its first conflict zone; the "
+      "phase is the signal's then (red includes the all-red). Far travel time: from t = 0 to "
+      "the ego's reference point 50 m past the exit line D, timeouts censored at the run "
+      "duration. Mean (SD); PET over the runs with a conflict.\n\n"
+      "| flow [veh/h] | planner | runs | turns | green % | yellow % | red % | far travel time "
+      "[s] | PET [s] | collisions |\n"
+      "| ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (const double flow : flows) {
+    for (const auto& p : planners) {
+      int runs = 0, turns = 0, green = 0, yellow = 0, red = 0, collisions = 0;
+      std::vector<double> far, pet;
+      for (const auto& r : records) {
+        if (Get(r, "signal") != "1" || Get(r, "planner") != p ||
+            Number(r, "flow_rate_vph") != flow) {
+          continue;
+        }
+        ++runs;
+        const std::string phase = Get(r, "turn_phase");
+        green += phase == "green";
+        yellow += phase == "yellow";
+        red += phase == "red";
+        collisions += Number(r, "collision") > 0.5;
+        far.push_back(Number(r, "travel_time_far_s"));
+        pet.push_back(Number(r, "pet_s"));
+      }
+      if (runs == 0) continue;
+      turns = green + yellow + red;
+      out += "| " + FormatCell(flow, 0) + " | " + p + " | " + std::to_string(runs) + " | " +
+             std::to_string(turns) + " | " + Percent(green, turns) + " | " +
+             Percent(yellow, turns) + " | " + Percent(red, turns) + " | " + MeanSd(far) + " | " +
+             MeanSd(pet) + " | " + std::to_string(collisions) + " |\n";
+    }
+  }
+  return out + "\n";
+}
+
 }  // namespace
 
 std::string StudyTables(const StudySpec& spec, const std::vector<RunRecord>& all) {
@@ -322,6 +377,7 @@ std::string StudyTables(const StudySpec& spec, const std::vector<RunRecord>& all
     }
     out += "\n\n";
   }
+  out += SignalTable(planners, records);
   return out;
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/simulation.h"
+
 namespace turnlab::eval {
 namespace {
 
@@ -353,6 +355,71 @@ TEST(Metrics, ColumnsHaveFixedNamesAndOrder) {
   EXPECT_EQ(cols[8].name, "jerk_mean");
   EXPECT_EQ(cols[9].name, "jerk_sd");
   EXPECT_EQ(cols.back().name, "pred_order_fn");
+}
+
+// The crossing log's ego enters lane 2's band at t = 0.94 s (see the prediction test): the
+// phase then follows the signal's offset. Cycle 90 s: green [0, 38), yellow [38, 43), all-red
+// [43, 45), phase B [45, 90).
+TEST(Metrics, TurnPhaseIsTheSignalAtTheFirstConflictZoneEntry) {
+  RunLog log = CrossingLog();
+  EXPECT_EQ(ComputeMetrics(log).turn_phase, "none");  // no signal
+  log.scenario.signal.enabled = true;
+  const struct {
+    double offset_s;
+    const char* phase;
+    double cycle_s;  // 0.94 - offset, modulo 90
+  } cases[] = {{0.0, "green", 0.94},
+               {50.0, "yellow", 40.94},
+               {46.5, "red", 44.44},
+               {20.0, "red", 70.94},
+               {88.0, "green", 2.94}};
+  for (const auto& c : cases) {
+    log.scenario.signal.offset_s = c.offset_s;
+    const RunMetrics m = ComputeMetrics(log);
+    EXPECT_EQ(m.turn_phase, c.phase) << c.offset_s;
+    EXPECT_NEAR(m.turn_cycle_s, c.cycle_s, 1e-9) << c.offset_s;
+  }
+  EXPECT_NE(MetricsJson(ComputeMetrics(log)).find("\"turn_phase\":\"green\""), std::string::npos);
+}
+
+TEST(Metrics, TurnPhaseIsNoneWhenTheEgoNeverEntersAConflictZone) {
+  RunLog log;
+  log.status = RunStatus::kTimeout;
+  log.end_time = 5.0;
+  log.scenario.signal.enabled = true;
+  AddEgoLine(log, -20.0, 0.0, 5.0);  // stands short of every lane band
+  const RunMetrics m = ComputeMetrics(log);
+  EXPECT_LT(m.first_zone_t, 0.0);
+  EXPECT_EQ(m.turn_phase, "none");
+  EXPECT_TRUE(std::isnan(m.turn_cycle_s));
+}
+
+// Stations along the nominal path at 5 m/s from s0: the far line (50 m past D) is reached at
+// (far - s0) / 5, interpolated between the 100 Hz samples.
+TEST(Metrics, TravelTimeFarIsWhenTheStationReachesFiftyMetresPastTheExitLine) {
+  const double far = MakeIntersection(Scenario{}).exit_line_s() + 50.0;
+  const double s0 = far - 61.23;
+  RunLog log;
+  log.status = RunStatus::kCompleted;
+  AddEgoLine(log, 0.0, 5.0, 14.0);
+  for (EgoSample& e : log.ego) e.path_s = s0 + 5.0 * e.state.t;
+  log.end_time = log.travel_time = 14.0;
+  EXPECT_NEAR(ComputeMetrics(log).travel_time_far_s, 61.23 / 5.0, 1e-9);
+  // a completed run whose record ends short of the line has no far travel time ...
+  log.ego.resize(1000);  // up to t = 9.99 s
+  EXPECT_TRUE(std::isnan(ComputeMetrics(log).travel_time_far_s));
+  // ... and one that timed out is censored at the duration, like travel_time_s
+  log.status = RunStatus::kTimeout;
+  log.scenario.duration_s = 42.0;
+  EXPECT_DOUBLE_EQ(ComputeMetrics(log).travel_time_far_s, 42.0);
+}
+
+TEST(Metrics, SignalColumnsAreApartFromTheFixedColumns) {
+  const auto cols = RunMetrics{}.SignalColumns();
+  ASSERT_EQ(cols.size(), 2u);
+  EXPECT_EQ(cols[0].name, "travel_time_far_s");
+  EXPECT_EQ(cols[1].name, "turn_cycle_s");
+  for (const auto& c : RunMetrics{}.Columns()) EXPECT_NE(c.name, "travel_time_far_s");
 }
 
 }  // namespace

@@ -47,6 +47,35 @@ TEST(Simulation, EmptyRoadTurnsWithoutStopping) {
   EXPECT_GT(min_speed, 3.0);
 }
 
+TEST(Simulation, RunOutDrivesOnPastTheExitLineAndEndsThere) {
+  Scenario s = MediumFlow();
+  s.intersection.exit_length_m = 60.0;
+  s.simulation.run_out_m = 50.0;
+  const RunLog log = RunScenario(s);
+  ASSERT_EQ(log.status, RunStatus::kCompleted) << log.message;
+  const world::Intersection inter = MakeIntersection(s);
+  ASSERT_GT(log.travel_time, 0.0);
+  EXPECT_GE(log.ego.back().path_s, inter.exit_line_s() + 50.0);
+  EXPECT_LT(log.ego.back().path_s, inter.exit_line_s() + 50.5);
+  EXPECT_GT(log.end_time, log.travel_time + 50.0 / s.simulation.run_out_speed_mps);
+  // the same run without the run-out ends at D at the same time
+  Scenario at_d = s;
+  at_d.simulation.run_out_m = 0.0;
+  const RunLog short_log = RunScenario(at_d);
+  EXPECT_DOUBLE_EQ(short_log.travel_time, log.travel_time);
+  EXPECT_DOUBLE_EQ(short_log.end_time, log.travel_time);
+}
+
+TEST(Simulation, RunOutLongerThanTheExitLegIsRejected) {
+  Scenario s = MediumFlow();
+  s.simulation.run_out_m = 50.0;  // the default exit leg has 40 - 4 m past D
+  const auto errors = s.Validate();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("simulation.run_out_m"), std::string::npos) << errors[0];
+  s.intersection.exit_length_m = 59.0;
+  EXPECT_TRUE(s.Validate().empty());
+}
+
 TEST(Simulation, SameScenarioAndSeedGiveByteIdenticalTracks) {
   const RunLog a = RunScenario(MediumFlow());
   const RunLog b = RunScenario(MediumFlow());

@@ -226,6 +226,34 @@ TEST(StudyTables, Table1CountsAndTable2PValuesComeFromTheRecords) {
   EXPECT_NE(md.find("6 runs."), std::string::npos) << md;
 }
 
+TEST(StudyTables, SignalTableSharesTurnsByPhasePerFlowAndPlanner) {
+  StudySpec spec = Load("scenario: default\nplanners: [icmp, gap]\nscenarios: 4\n");
+  std::vector<RunRecord> records;
+  const char* phases[] = {"green", "yellow", "red", "none"};
+  for (int k = 0; k < 4; ++k) {
+    for (const char* p : {"icmp", "gap"}) {
+      RunRecord r = Row("all-00" + std::to_string(k), p, 2.0, 10.0, 0, 0, 0, 0);
+      r.row.emplace_back("flow_rate_vph", "600");
+      r.row.emplace_back("signal", "0");
+      r.row.emplace_back("turn_phase", std::string(p) == "icmp" ? phases[k] : "yellow");
+      r.row.emplace_back("travel_time_far_s", std::to_string(40.0 + k));
+      records.push_back(r);
+    }
+  }
+  EXPECT_EQ(StudyTables(spec, records).find("## Signal"), std::string::npos);
+  for (auto& r : records) {
+    for (auto& [k, v] : r.row) {
+      if (k == "signal") v = "1";
+    }
+  }
+  const std::string md = StudyTables(spec, records);
+  // icmp: 3 turns (one run never entered), a third in each phase; far time 41.5 (1.29)
+  EXPECT_NE(md.find("| 600 | icmp | 4 | 3 | 33 | 33 | 33 | 41.50 (1.29) | 2.00 (0.00) | 0 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 600 | gap | 4 | 4 | 0 | 100 | 0 |"), std::string::npos) << md;
+}
+
 TEST(StudyFile, ANameThatWouldWriteOutsideTheOutFolderIsRejected) {
   for (const char* name : {"../../x", "/tmp/x", ".."}) {
     try {
