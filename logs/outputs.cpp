@@ -287,6 +287,12 @@ std::string SceneJson(const sim::Scenario& scenario) {
   world::IntersectionParams params = scenario.intersection;
   params.VisitFields(w);
   j["intersection"] = inter;
+  // the signal plan (enabled false: no signal), field names as in the scenario's signal:
+  Json signal = Json::object();
+  JsonWriter sw{signal};
+  world::SignalPlan plan = scenario.signal;
+  plan.VisitFields(sw);
+  j["signal"] = signal;
   const auto& v = scenario.ego.vehicle;
   j["ego"] = {{"length_m", v.length_m},
               {"width_m", v.width_m},

@@ -119,6 +119,16 @@ struct ConflictPoint {
   std::optional<Color> color;  // default: the conflict-point palette colour
 };
 
+/// The lamp a signal head shows.
+enum class SignalLamp { kGreen, kYellow, kRed };
+
+/// A signal head at a stop line: a dark post with a lamp box on top lit in its phase's colour
+/// (seen from above, the lamp's top shows the colour).
+struct SignalHead {
+  Vec2 position;  // [m] foot of the post
+  SignalLamp lamp = SignalLamp::kGreen;
+};
+
 /// Heads-up display values; an empty optional or string is left out.
 struct Hud {
   std::optional<double> time;         // [s]
@@ -126,6 +136,8 @@ struct Hud {
   std::string decision;               // e.g. "go before #3 (yield predicted)"
   std::optional<double> a_c;          // cooperating vehicle's a_c [m/s^2], paper eq. 3
   std::optional<double> threshold_h;  // the yield threshold H [m/s^2], paper eq. 4
+  std::string signal;                 // phase of the ego's approach, e.g. "yellow", "all red"
+  std::optional<double> signal_left;  // [s] until that phase changes
   std::vector<std::string> lines;     // free text lines below the fields
 };
 
@@ -135,6 +147,7 @@ struct FrameScene {
   std::vector<Vec2> planned_path;  // ego's planned path [m], drawn as a ribbon
   double path_width = 0.8;         // [m]
   std::vector<ConflictPoint> conflict_points;
+  std::vector<SignalHead> signal_heads;
   Hud hud;
 };
 

@@ -253,6 +253,14 @@ std::vector<std::string> HudLines(const Hud& hud) {
     std::snprintf(buf, sizeof buf, "H = %.2f m/s²", *hud.threshold_h);
     lines.push_back(buf);
   }
+  if (!hud.signal.empty()) {
+    std::string line = "signal: " + hud.signal;
+    if (hud.signal_left) {
+      std::snprintf(buf, sizeof buf, ", %.1f s left", *hud.signal_left);
+      line += buf;
+    }
+    lines.push_back(line);
+  }
   for (const std::string& l : hud.lines) lines.push_back(l);
   return lines;
 }
@@ -404,6 +412,16 @@ void BuildVehicle(const Vehicle& v, const Palette& p, bool draw_wheels, MeshBuil
     const Eigen::Vector3d axle = R.col(0), up = R.col(2);
     mb.Wheel(w.position, {axle.x(), axle.y(), axle.z()}, {up.x(), up.y(), up.z()}, r, ww, p.tyre);
   }
+}
+
+// a post 3 m tall and a lamp box 1.4 m wide on top of it (a few pixels in the bird's eye)
+void BuildSignalHead(const SignalHead& head, const Palette& p, MeshBuilder& mb) {
+  const Color lamp = head.lamp == SignalLamp::kGreen    ? p.signal_green
+                     : head.lamp == SignalLamp::kYellow ? p.signal_yellow
+                                                        : p.signal_red;
+  const Pose2 pose{head.position, 0.0};
+  mb.Box(pose, 0.0, 0.0, 0.12, 0.12, 0.0, 3.0, p.signal_post);
+  mb.Box(pose, 0.0, 0.0, 0.7, 0.7, 3.0, 3.5, lamp);
 }
 
 }  // namespace
@@ -575,6 +593,7 @@ void SceneRenderer::RenderInto(const FrameScene& frame, Image& image) {
   }
   const bool wheels = m.mode == CameraMode::kChase;
   for (const Vehicle& v : frame.vehicles) BuildVehicle(v, palette_, wheels, solid);
+  for (const SignalHead& head : frame.signal_heads) BuildSignalHead(head, palette_, solid);
   m.overlay_vertices = static_cast<int>(m.dynamic.size());
   m.opaque_vertices = static_cast<int>(m.opaque.size());
   m.fringe_vertices = static_cast<int>(m.fringes.size());

@@ -103,6 +103,10 @@ struct Palette {
   Color conflict_point = {0.95f, 0.10f, 0.60f, 0.85f};
   Color hud_panel = {0.05f, 0.06f, 0.08f, 0.72f};
   Color hud_text = {1.0f, 1.0f, 1.0f, 1.0f};
+  Color signal_green = {0.10f, 0.90f, 0.30f, 1.0f};
+  Color signal_yellow = {1.00f, 0.78f, 0.00f, 1.0f};
+  Color signal_red = {0.95f, 0.08f, 0.05f, 1.0f};
+  Color signal_post = {0.12f, 0.12f, 0.13f, 1.0f};
   double tint_share = 0.7;  // yielding / preempting body = mix(body, tint, share)
 };
 

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <utility>
 
+#include "sim/simulation.h"
+
 namespace turnlab::replay {
 namespace {
 
@@ -61,6 +63,46 @@ std::string Ids(const std::vector<int>& ids) {
   for (int id : ids) s += (s.empty() ? "#" : ", #") + std::to_string(id);
   return s;
 }
+
+// Lamp of a signal state.
+render::SignalLamp LampOf(const world::SignalState& s) {
+  switch (s.phase) {
+    case world::SignalPhase::kGreen:
+      return render::SignalLamp::kGreen;
+    case world::SignalPhase::kYellow:
+      return render::SignalLamp::kYellow;
+    case world::SignalPhase::kRed:
+      break;
+  }
+  return render::SignalLamp::kRed;
+}
+
+// One head per leg at the kerb end of its stop line, lit by the leg's phase: A for the north
+// and south legs, B for the east and west legs.
+std::vector<render::SignalHead> SignalHeads(const world::Intersection& intersection,
+                                            const world::SignalPlan& plan, double t) {
+  if (!plan.enabled) return {};
+  const world::IntersectionParams& p = intersection.params();
+  const double kerb = 0.5 * p.median_width_m + p.approach_lanes * p.lane_width_m + 1.0;
+  const double stop = intersection.stop_line_distance();
+  const render::SignalLamp a = LampOf(plan.StateAt(t)), b = LampOf(plan.CrossStateAt(t));
+  std::vector<render::SignalHead> heads;
+  for (int leg = 0; leg < 4; ++leg) {  // east, north, west, south (as ToStaticScene)
+    const Vec2 foot = Rotate({stop - 0.3, kerb}, leg * 0.5 * std::numbers::pi);
+    heads.push_back({foot, leg % 2 == 1 ? a : b});
+  }
+  return heads;
+}
+
+// The HUD's signal text of the ego's approach: its phase ("all red" apart) and time left.
+void SignalHud(const world::SignalPlan& plan, double t, render::Hud& hud) {
+  if (!plan.enabled) return;
+  const world::SignalState s = plan.StateAt(t);
+  hud.signal = s.all_red ? "all red" : std::string(world::PhaseName(s.phase));
+  hud.signal_left = s.phase == world::SignalPhase::kRed ? s.time_to_green_s : s.time_to_change_s;
+}
+
+render::FrameScene Frame(const RunLog& log, double t, const world::Intersection& intersection);
 
 }  // namespace
 
@@ -129,6 +171,12 @@ render::StaticScene ToStaticScene(const world::Intersection& intersection) {
 }
 
 render::FrameScene ToFrameScene(const RunLog& log, double t) {
+  return Frame(log, t, sim::MakeIntersection(log.scenario));
+}
+
+namespace {
+
+render::FrameScene Frame(const RunLog& log, double t, const world::Intersection& intersection) {
   render::FrameScene f;
   f.time = t;
   const auto& vp = log.scenario.ego.vehicle;
@@ -239,8 +287,12 @@ render::FrameScene ToFrameScene(const RunLog& log, double t) {
     f.hud.lines.push_back(msg);
     f.hud.lines.push_back("amber cooperating · green yielding · red preempting");
   }
+  f.signal_heads = SignalHeads(intersection, log.scenario.signal, t);
+  SignalHud(log.scenario.signal, t, f.hud);
   return f;
 }
+
+}  // namespace
 
 std::vector<render::FrameScene> ToFrameScenes(const RunLog& log, double fps) {
   if (log.ego.empty()) return {};
@@ -248,7 +300,8 @@ std::vector<render::FrameScene> ToFrameScenes(const RunLog& log, double fps) {
   const int n = static_cast<int>(std::floor(end * fps + kEps)) + 1;
   std::vector<render::FrameScene> frames;
   frames.reserve(n);
-  for (int k = 0; k < n; ++k) frames.push_back(ToFrameScene(log, k / fps));
+  const world::Intersection intersection = sim::MakeIntersection(log.scenario);
+  for (int k = 0; k < n; ++k) frames.push_back(Frame(log, k / fps, intersection));
   return frames;
 }
 

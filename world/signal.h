@@ -7,6 +7,9 @@
 //   [.. + all_red)                all red
 //   [green + yellow + all_red, cycle)   A red: phase B's green, yellow and all-red
 //
+// Phase B mirrors A's yellow and all-red: B is green on [green + yellow + all_red,
+// cycle - yellow - all_red), yellow for yellow_s, then all red until the cycle ends.
+//
 // Off by default: a scenario without a `signal:` section has no signal and every approach is
 // always green, as before.
 #pragma once
@@ -32,6 +35,8 @@ struct SignalState {
   double time_to_change_s = std::numeric_limits<double>::infinity();  // [s] until it ends
   /// Time to the start of the next green [s]; 0 while green.
   double time_to_green_s = 0.0;
+  /// Both roads red: A's all-red after its yellow, or B's at the end of the cycle.
+  bool all_red = false;
 };
 
 struct SignalPlan {
@@ -61,6 +66,8 @@ struct SignalPlan {
 
   /// State of the north-south approaches at time t [s] (always green when disabled).
   SignalState StateAt(double t) const;
+  /// State of the east-west approaches (phase B) at time t [s]; always red when disabled.
+  SignalState CrossStateAt(double t) const;
   /// Time into the cycle at t, in [0, cycle_s).
   double CycleTime(double t) const;
 };

@@ -283,6 +283,32 @@ TEST_F(RunFolderTest, BadScenarioYamlGivesItsLine) {
   EXPECT_NE(e.find("scenario.yaml:2: duration_s = -4"), std::string::npos) << e;
 }
 
+TEST_F(RunFolderTest, ABadSignalPlanInScenarioYamlGivesItsLine) {
+  // the signal plan of a run folder is its scenario.yaml's signal: section, read and validated
+  // by the scenario loader (score and render read it from there)
+  const std::string e =
+      ErrorOf(Damaged("scenario.yaml", "seed: 1\nsignal:\n  enabled: true\n  green_s: 0.5\n"));
+  EXPECT_NE(e.find("scenario.yaml:4: signal.green_s = 0.5"), std::string::npos) << e;
+  const std::string cycle =
+      ErrorOf(Damaged("scenario.yaml", "signal:\n  enabled: true\n  cycle_s: 40\n  green_s: 38\n"));
+  EXPECT_NE(cycle.find("signal.cycle_s"), std::string::npos) << cycle;
+}
+
+TEST_F(RunFolderTest, SignalPlanRoundTripsThroughScenarioYamlAndSceneJson) {
+  Scenario s = log_->scenario;
+  s.signal.enabled = true;
+  s.signal.offset_s = 12.5;
+  const std::string yaml = sim::SaveScenarioYaml(s);
+  const Scenario back = sim::LoadScenarioText(yaml, "scenario.yaml");
+  EXPECT_TRUE(back.signal.enabled);
+  EXPECT_DOUBLE_EQ(back.signal.offset_s, 12.5);
+  const std::string scene = SceneJson(s);
+  EXPECT_NE(scene.find("\"signal\": {\n    \"enabled\": true,\n    \"cycle_s\": 90.0"),
+            std::string::npos)
+      << scene;
+  EXPECT_NE(scene.find("\"offset_s\": 12.5"), std::string::npos) << scene;
+}
+
 TEST_F(RunFolderTest, AnInfiniteDurationIsAnInputErrorNamingTheKey) {
   std::string summary = Read("summary.json");
   const std::size_t at = summary.find("\"duration_s\": ");

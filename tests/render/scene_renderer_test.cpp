@@ -197,6 +197,33 @@ TEST(Hud, LinesShowFieldsWithUnitsAndTheYieldComparison) {
   EXPECT_TRUE(HudLines(Hud{}).empty());
 }
 
+TEST(Hud, SignalLineShowsThePhaseAndTheTimeLeft) {
+  Hud hud;
+  hud.signal = "yellow";
+  hud.signal_left = 3.04;
+  ASSERT_EQ(HudLines(hud).size(), 1u);
+  EXPECT_EQ(HudLines(hud)[0], "signal: yellow, 3.0 s left");
+}
+
+TEST(SceneRenderer, SignalHeadLampShowsItsPhaseColourFromAbove) {
+  StaticScene scene;
+  SceneRenderer r(SmallBirdsEye(), scene);
+  FrameScene f;
+  f.signal_heads.push_back({{-6.0, 4.0}, SignalLamp::kRed});
+  f.signal_heads.push_back({{6.0, 4.0}, SignalLamp::kYellow});
+  f.signal_heads.push_back({{0.0, -6.0}, SignalLamp::kGreen});
+  const Image im = r.Render(f);
+  const auto at = [&](double x, double y) {
+    const auto px = r.ProjectToPixel(f, {x, y, 3.5});
+    EXPECT_TRUE(px.has_value());
+    return Rgb(im, static_cast<int>(px->x), static_cast<int>(px->y));
+  };
+  ExpectNear(at(-6.0, 4.0), Bytes(r.palette().signal_red), 2, "red lamp");
+  ExpectNear(at(6.0, 4.0), Bytes(r.palette().signal_yellow), 2, "yellow lamp");
+  ExpectNear(at(0.0, -6.0), Bytes(r.palette().signal_green), 2, "green lamp");
+  ExpectNear(at(0.0, 4.0), Bytes(scene.ground), 0, "between the heads");
+}
+
 // bright pixels (all channels > 200) in the top-left quarter, where the HUD panel sits
 int BrightPixelsTopLeft(const Image& im) {
   int n = 0;

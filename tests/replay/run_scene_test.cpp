@@ -139,6 +139,34 @@ TEST(RunScene, FramesCoverTheLoggedTimeAtTheFrameRate) {
   EXPECT_TRUE(ToFrameScenes(sim::RunLog{}, 10.0).empty());  // no ego sample, no frame
 }
 
+TEST(RunScene, SignalHeadsAndHudFollowThePhaseOfEachRoad) {
+  sim::RunLog log = SmallRun();
+  EXPECT_TRUE(ToFrameScene(log, 0.1).signal_heads.empty());  // no signal
+  EXPECT_TRUE(ToFrameScene(log, 0.1).hud.signal.empty());
+  log.scenario.signal.enabled = true;
+  log.scenario.signal.offset_s = 50.0;  // t = 0.1 is 40.1 s into the cycle: A yellow, B red
+  const render::FrameScene f = ToFrameScene(log, 0.1);
+  ASSERT_EQ(f.signal_heads.size(), 4u);  // east, north, west, south
+  EXPECT_EQ(f.signal_heads[0].lamp, render::SignalLamp::kRed);
+  EXPECT_EQ(f.signal_heads[1].lamp, render::SignalLamp::kYellow);
+  EXPECT_EQ(f.signal_heads[2].lamp, render::SignalLamp::kRed);
+  EXPECT_EQ(f.signal_heads[3].lamp, render::SignalLamp::kYellow);
+  // the south head stands at the kerb end of the ego's stop line: y = -16.5 + 0.3,
+  // x = 1 + 3 * 3.5 + 1
+  EXPECT_NEAR(f.signal_heads[3].position.x, 12.5, 1e-9);
+  EXPECT_NEAR(f.signal_heads[3].position.y, -16.2, 1e-9);
+  EXPECT_EQ(f.hud.signal, "yellow");
+  EXPECT_NEAR(*f.hud.signal_left, 2.9, 1e-9);
+  log.scenario.signal.offset_s = 46.0;  // 44.1 s: all red, 45.9 s to A's green
+  const render::FrameScene r = ToFrameScene(log, 0.1);
+  EXPECT_EQ(r.hud.signal, "all red");
+  EXPECT_NEAR(*r.hud.signal_left, 45.9, 1e-9);
+  EXPECT_EQ(r.signal_heads[0].lamp, render::SignalLamp::kRed);
+  log.scenario.signal.offset_s = 0.0;  // green for A, red for B
+  EXPECT_EQ(ToFrameScenes(log, 10.0)[0].signal_heads[0].lamp, render::SignalLamp::kRed);
+  EXPECT_EQ(ToFrameScenes(log, 10.0)[0].signal_heads[1].lamp, render::SignalLamp::kGreen);
+}
+
 TEST(RunScene, StaticSceneOfTheDefaultIntersection) {
   const render::StaticScene s =
       ToStaticScene(world::Intersection(world::IntersectionParams{}, VehicleBox{}, 1.0));

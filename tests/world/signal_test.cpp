@@ -67,5 +67,24 @@ TEST(Signal, PhaseNames) {
   EXPECT_EQ(PhaseName(SignalPhase::kRed), "red");
 }
 
+TEST(Signal, CrossRoadMirrorsTheYellowAndAllRed) {
+  // 90 s: A green [0, 38), yellow [38, 43), all red [43, 45); B green [45, 83), yellow
+  // [83, 88), all red [88, 90)
+  const SignalPlan p = Plan90();
+  EXPECT_EQ(p.CrossStateAt(10.0).phase, SignalPhase::kRed);
+  EXPECT_FALSE(p.CrossStateAt(10.0).all_red);
+  EXPECT_TRUE(p.CrossStateAt(44.0).all_red);
+  EXPECT_TRUE(p.StateAt(44.0).all_red);
+  EXPECT_EQ(p.CrossStateAt(45.0).phase, SignalPhase::kGreen);
+  EXPECT_NEAR(p.CrossStateAt(45.0).time_to_change_s, 38.0, 1e-12);
+  EXPECT_FALSE(p.StateAt(60.0).all_red);
+  EXPECT_EQ(p.CrossStateAt(83.0).phase, SignalPhase::kYellow);
+  EXPECT_EQ(p.CrossStateAt(88.5).phase, SignalPhase::kRed);
+  EXPECT_TRUE(p.CrossStateAt(88.5).all_red);
+  EXPECT_TRUE(p.StateAt(88.5).all_red);
+  EXPECT_NEAR(p.CrossStateAt(88.5).time_to_green_s, 46.5, 1e-12);
+  EXPECT_EQ(SignalPlan{}.CrossStateAt(3.0).phase, SignalPhase::kRed);  // disabled
+}
+
 }  // namespace
 }  // namespace turnlab::world
