@@ -48,7 +48,7 @@ class Run {
         log_(log),
         intersection_(MakeIntersection(scenario)),
         traffic_(intersection_, scenario.traffic, RandomStream(scenario.seed).Fork("traffic"),
-                 scenario.duration_s),
+                 scenario.duration_s, scenario.signal, scenario.simulation.physics_dt_s),
         world_(scenario.simulation.physics_dt_s, 2),
         controller_(scenario.ego.controller, scenario.ego.vehicle),
         planner_(factory ? factory(intersection_)

@@ -67,8 +67,9 @@ std::vector<std::string> TrafficParams::Validate(int crossed_lanes) const {
 }
 
 Traffic::Traffic(const Intersection& intersection, const TrafficParams& params,
-                 const RandomStream& rng, double duration)
-    : intersection_(intersection), params_(params) {
+                 const RandomStream& rng, double duration, const SignalPlan& signal,
+                 double warm_up_dt)
+    : intersection_(intersection), params_(params), signal_(signal) {
   const auto& lanes = intersection.oncoming_lanes();
   const int n_lanes = static_cast<int>(lanes.size());
   if (const auto errors = params.Validate(n_lanes); !errors.empty()) {
@@ -109,8 +110,10 @@ Traffic::Traffic(const Intersection& intersection, const TrafficParams& params,
   }
 
   // flows: shifted-exponential headways per lane, prefilled when no vehicle is listed
+  const bool prefill = params.vehicles.empty();
+  // with a signal the prefilled road starts one cycle early and runs alone until t = 0
+  const double t_start = signal.enabled && prefill ? -signal.cycle_s : 0.0;
   if (params.flow_rate_vph > 0.0) {
-    const bool prefill = params.vehicles.empty();
     for (int l = 0; l < n_lanes; ++l) {
       const double share = params.lane_shares.empty() ? 1.0 / n_lanes : params.lane_shares[l];
       const double q = params.flow_rate_vph * share;  // [veh/h]
@@ -118,7 +121,7 @@ Traffic::Traffic(const Intersection& intersection, const TrafficParams& params,
       const double mean_headway = 3600.0 / q;
       RandomStream headways = rng.Fork("headways/lane" + std::to_string(l));
       const OncomingLane& lane = lanes[l];
-      double t_arrival = prefill ? -lane.length / v0_mean : 0.0;
+      double t_arrival = prefill ? t_start - lane.length / v0_mean : 0.0;
       int k = 0;
       while (true) {
         t_arrival +=
@@ -132,12 +135,12 @@ Traffic::Traffic(const Intersection& intersection, const TrafficParams& params,
         v.box = {ClampedNormal(r, params.length_mean_m, params.length_sd_m, 3.5, 6.0),
                  ClampedNormal(r, params.width_mean_m, params.width_sd_m, 1.5, 2.2)};
         v.traits = DrawDriverTraits(params.driver, r);
-        v.spawn_time = std::max(t_arrival, 0.0);
+        v.spawn_time = std::max(t_arrival, t_start);
         v.s = 0.0;
         v.speed = v.desired_speed;
-        if (t_arrival < 0.0) {
-          // on the road at t = 0, where a vehicle entering at the mean speed would be by now
-          v.s = v0_mean * -t_arrival;
+        if (t_arrival < t_start) {
+          // on the road at the start, where a vehicle entering at the mean speed would be
+          v.s = v0_mean * (t_start - t_arrival);
           v.speed = std::min(v.desired_speed, v0_mean);
           if (v.s - v.box.length > lane.length) continue;  // already gone
         }
@@ -156,6 +159,50 @@ Traffic::Traffic(const Intersection& intersection, const TrafficParams& params,
     lane_order_[v.lane].push_back(static_cast<int>(i));
   }
   accel_scratch_.assign(vehicles_.size(), 0.0);
+  if (t_start < 0.0) WarmUp(t_start, warm_up_dt);
+}
+
+void Traffic::WarmUp(double from, double dt) {
+  // no ego: no perception, no footprint
+  const EgoHistory none;
+  const int steps = static_cast<int>(std::lround(-from / dt));
+  for (int k = 0; k < steps; ++k) Step(from + k * dt, dt, none, EgoNow{});
+  // the vehicles that left the road before t = 0 were never part of the run
+  std::vector<OncomingVehicle> kept;
+  for (const OncomingVehicle& v : vehicles_) {
+    if (!v.exited) kept.push_back(v);
+  }
+  vehicles_ = std::move(kept);
+  lane_order_.assign(lane_order_.size(), {});
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    vehicles_[i].id = static_cast<int>(i) + 1;
+    lane_order_[vehicles_[i].lane].push_back(static_cast<int>(i));
+  }
+  accel_scratch_.assign(vehicles_.size(), 0.0);
+}
+
+void Traffic::AnswerSignal(OncomingVehicle& v, double t) const {
+  const SignalState state = signal_.StateAt(t);
+  if (state.phase == SignalPhase::kGreen) {
+    v.signal_intent = SignalIntent::kNone;
+    return;
+  }
+  if (v.signal_intent != SignalIntent::kNone) return;  // decided at its first yellow step
+  // the yellow rule, also on red for a driver that had no yellow (listed, or entering on red):
+  // stop when the stop line is ahead and reachable at the comfortable deceleration b
+  const double to_line = intersection_.oncoming_lanes()[v.lane].stop_line_s - v.s;
+  const bool can_stop =
+      to_line > 0.0 && v.speed * v.speed <= 2.0 * params_.idm.comfort_decel_mps2 * to_line;
+  v.signal_intent = can_stop ? SignalIntent::kStop : SignalIntent::kGo;
+}
+
+double Traffic::StartUp(OncomingVehicle& v, double t, double accel) const {
+  if (v.speed > 0.0 || accel <= params_.signal.startup_accel_mps2) {
+    v.start_at = -1.0;
+    return v.speed > 0.0 ? accel : std::min(accel, 0.0);
+  }
+  if (v.start_at < 0.0) v.start_at = t + params_.signal.startup_delay_s;
+  return t + 1e-9 < v.start_at ? 0.0 : accel;
 }
 
 VehicleState Traffic::StateOf(const OncomingVehicle& v, double t) const {
@@ -279,6 +326,13 @@ Traffic::Acceleration Traffic::Accelerate(const OncomingVehicle& v, const Oncomi
     }
   }
 
+  // a stop at the signal: a standing virtual leader at the stop line
+  if (v.signal_intent == SignalIntent::kStop) {
+    const double to_line = lane.stop_line_s - v.s;
+    if (to_line > 0.0)
+      a = std::min(a, IdmAcceleration(v.speed, v.desired_speed, to_line, 0.0, idm));
+  }
+
   // yield motion: slow just enough to reach the zone entry when the ego has cleared + t_safe
   const DriverMemory& m = v.memory;
   const double d_entry = lane.zone_in_s - v.s;
@@ -312,6 +366,7 @@ void Traffic::Step(double t, double dt, const EgoHistory& history, const EgoNow&
   // decisions and accelerations from the state at t (every vehicle sees the same instant)
   for (auto& v : vehicles_) {
     if (v.active && !history.empty()) Decide(v, t, history);
+    if (v.active && signal_.enabled) AnswerSignal(v, t);
   }
   for (std::size_t l = 0; l < lane_order_.size(); ++l) {
     const OncomingVehicle* leader = nullptr;
@@ -319,7 +374,7 @@ void Traffic::Step(double t, double dt, const EgoHistory& history, const EgoNow&
       OncomingVehicle& v = vehicles_[idx];
       if (!v.active) continue;
       const Acceleration a = Accelerate(v, leader, ego);
-      accel_scratch_[idx] = a.accel;
+      accel_scratch_[idx] = signal_.enabled ? StartUp(v, t, a.accel) : a.accel;
       v.memory.braking_for_ego = a.braking_for_ego;
       leader = &v;
     }

@@ -3,6 +3,7 @@
 // driver_model.h. The ego enters only as observations; the traffic never reads a plan.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "world/driver_model.h"
 #include "world/idm.h"
 #include "world/intersection.h"
+#include "world/signal.h"
 
 namespace turnlab::world {
 
@@ -56,6 +58,31 @@ struct ExplicitVehicle {
   }
 };
 
+/// A driver's answer to the signal (docs/design.md, "Signals").
+enum class SignalIntent : std::uint8_t {
+  kNone,  // green, or no signal
+  kStop,  // stops at the stop line (red, or a yellow it can stop for comfortably)
+  kGo,    // a yellow it cannot stop for comfortably: drives on, kept until the next green
+};
+
+/// The signal rules of the oncoming drivers (docs/design.md, "Signals").
+struct SignalDriving {
+  double startup_delay_s = 1.0;     // [s] a standing driver starts this long after it may
+  double startup_accel_mps2 = 0.1;  // [m/s^2] IDM acceleration that counts as "may start"
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v(FieldInfo{"startup_delay_s", "s",
+                "a standing driver starts this long after it may (signal on only)",
+                Range::Closed(0.0, 5.0)},
+      startup_delay_s);
+    v(FieldInfo{"startup_accel_mps2", "m/s^2",
+                "IDM acceleration of a standing driver that counts as a reason to start",
+                Range::Closed(0.0, 2.0)},
+      startup_accel_mps2);
+  }
+};
+
 struct TrafficParams {
   double flow_rate_vph = 900.0;           // [veh/h] total oncoming flow over all crossed lanes
   double min_headway_s = 1.2;             // [s] shift of the shifted-exponential headways
@@ -68,6 +95,7 @@ struct TrafficParams {
   std::vector<ExplicitVehicle> vehicles;  // listed vehicles; with them, flows start at t = 0
   IdmParams idm;
   DriverParams driver;
+  SignalDriving signal;
 
   template <class V>
   void VisitFields(V&& v) {
@@ -89,6 +117,7 @@ struct TrafficParams {
       width_sd_m);
     v.Section("idm", "car-following model of the oncoming vehicles", idm);
     v.Section("driver", "yield/preempt driver model", driver);
+    v.Section("signal", "how the drivers answer the signal (when the scenario has one)", signal);
   }
   /// Field messages plus the cross-field rules (shares, mean headway above its shift, lanes).
   std::vector<std::string> Validate(int crossed_lanes) const;
@@ -122,6 +151,8 @@ struct OncomingVehicle {
   bool exited = false;          // left the simulated lane
   DriverTraits traits;
   DriverMemory memory;
+  SignalIntent signal_intent = SignalIntent::kNone;  // its answer to the signal
+  double start_at = -1.0;  // [s] when a standing driver starts (-1: not waiting to start)
 };
 
 /// The current ego, as the traffic sees it this step: footprint for "brake for a car in the
@@ -134,9 +165,11 @@ struct EgoNow {
 class Traffic {
  public:
   /// Draws the whole oncoming population for `duration` [s] of simulation from `rng`
-  /// (independent forks per lane for headways and per vehicle for traits).
+  /// (independent forks per lane for headways and per vehicle for traits). With a `signal`
+  /// and no listed vehicle, the prefilled road is run alone for one cycle before t = 0
+  /// (steps of `warm_up_dt` [s]), so that the queues of the signal are there at t = 0.
   Traffic(const Intersection& intersection, const TrafficParams& params, const RandomStream& rng,
-          double duration);
+          double duration, const SignalPlan& signal = {}, double warm_up_dt = 0.01);
 
   /// Advances every vehicle by dt [s] from time t: spawns arrivals, perceives the ego from
   /// `history` (delayed per driver), decides, and integrates the IDM / yield accelerations.
@@ -150,6 +183,12 @@ class Traffic {
 
  private:
   void Decide(OncomingVehicle& v, double t, const EgoHistory& history) const;
+  // The driver's answer to the signal at t (the yellow decision taken once, then kept).
+  void AnswerSignal(OncomingVehicle& v, double t) const;
+  // The start-up delay of a standing driver: holds `accel` at 0 until start_at.
+  double StartUp(OncomingVehicle& v, double t, double accel) const;
+  // Runs the road alone from `from` [s] to 0 and drops the vehicles that left it.
+  void WarmUp(double from, double dt);
   // The IDM acceleration of v with its yield motion, and whether it brakes for the ego's
   // footprint in its lane.
   struct Acceleration {
@@ -161,6 +200,7 @@ class Traffic {
 
   const Intersection& intersection_;
   TrafficParams params_;
+  SignalPlan signal_;
   std::vector<OncomingVehicle> vehicles_;
   std::vector<std::vector<int>> lane_order_;  // per lane, indices into vehicles_ front to back
   std::vector<double> accel_scratch_;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
 
 namespace turnlab::world {
 namespace {
@@ -196,6 +198,151 @@ TEST(TimeToTravel, KnownValues) {
   EXPECT_TRUE(std::isinf(TimeToTravel(10.0, 4.0, -1.0, 15.0)));    // stops after 8 m
   EXPECT_NEAR(TimeToTravel(8.0, 0.0, 1.0, 15.0), 4.0, 1e-12);      // s = t^2 / 2
   EXPECT_NEAR(TimeToTravel(100.0, 10.0, 5.0, 10.0), 10.0, 1e-12);  // capped at v_max
+}
+
+// ---------------------------------------------------------------------------------------------
+// signals (docs/design.md, "Signals")
+
+constexpr double kStep = 0.01;  // [s]
+
+SignalPlan Plan90(double offset_s) {  // 38 s green, 5 s yellow, 2 s all red per phase
+  SignalPlan p;
+  p.enabled = true;
+  p.offset_s = offset_s;
+  return p;
+}
+
+// Runs the traffic alone (no ego) from t = 0 to t1 and calls visit(t, before, after) on every
+// step with the vehicles before and after it.
+template <class Visit>
+void RunAlone(Traffic& traffic, double t1, Visit visit) {
+  const EgoHistory none;
+  for (int k = 0; k * kStep < t1; ++k) {
+    const std::vector<OncomingVehicle> before = traffic.vehicles();
+    traffic.Step(k * kStep, kStep, none, EgoNow{});
+    visit((k + 1) * kStep, before, traffic.vehicles());
+  }
+}
+
+TEST(Signals, NoVehicleCrossesItsStopLineOnRedAndOnlyGoDriversInTheYellowOrAllRed) {
+  const Intersection x = MakeIntersection();
+  const double line = x.oncoming_lanes()[0].stop_line_s;
+  int crossings = 0, on_yellow = 0;
+  for (const double flow : {600.0, 1000.0, 1400.0}) {
+    for (int seed = 1; seed <= 4; ++seed) {
+      TrafficParams p;
+      p.flow_rate_vph = flow;
+      const SignalPlan plan = Plan90(17.0 * seed);
+      Traffic traffic(x, p, RandomStream(seed), 200.0, plan);
+      RunAlone(traffic, 200.0, [&](double t, const auto& before, const auto& after) {
+        for (std::size_t i = 0; i < after.size(); ++i) {
+          if (!(before[i].s < line && after[i].s >= line)) continue;
+          ++crossings;
+          const SignalState s = plan.StateAt(t);
+          // red after the all-red: phase B's time, nobody crosses
+          ASSERT_FALSE(s.phase == SignalPhase::kRed && !s.all_red)
+              << "flow " << flow << " seed " << seed << " vehicle " << after[i].id << " t " << t;
+          if (s.phase != SignalPhase::kGreen) {
+            ++on_yellow;
+            EXPECT_EQ(after[i].signal_intent, SignalIntent::kGo) << after[i].id << " t " << t;
+          }
+        }
+      });
+    }
+  }
+  EXPECT_GT(crossings, 500);
+  EXPECT_GT(on_yellow, 5);  // the sweep does meet yellow-runners
+}
+
+TEST(Signals, YellowDecisionStopsWhenComfortableAndGoesOtherwise) {
+  // at the yellow onset (offset 52: t = 0 is 38 s into the cycle) two drivers at 13.9 m/s: the
+  // comfortable stop needs v^2 / (2 b) = 13.9^2 / 3 = 64.4 m; 80 m ahead it stops, 40 m ahead
+  // it goes on through the yellow
+  const Intersection x = MakeIntersection();
+  TrafficParams p;
+  p.flow_rate_vph = 0.0;
+  ExplicitVehicle far, near;
+  far.lane = 0;
+  far.distance_to_stop_line_m = 80.0;
+  near.lane = 1;
+  near.distance_to_stop_line_m = 40.0;
+  p.vehicles = {far, near};
+  Traffic traffic(x, p, RandomStream(1), 60.0, Plan90(52.0));
+  const double line = x.oncoming_lanes()[0].stop_line_s;
+  double near_crossed = -1.0, far_min_gap = 1e9;
+  RunAlone(traffic, 30.0, [&](double t, const auto& before, const auto& after) {
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      const bool is_far = after[i].lane == 0;
+      if (is_far) far_min_gap = std::min(far_min_gap, line - after[i].s);
+      if (!is_far && before[i].s < line && after[i].s >= line) near_crossed = t;
+      if (t < 1.0) {
+        EXPECT_EQ(after[i].signal_intent, is_far ? SignalIntent::kStop : SignalIntent::kGo);
+      }
+    }
+  });
+  EXPECT_GT(near_crossed, 0.0);
+  EXPECT_LT(near_crossed, 5.0);  // within the yellow
+  EXPECT_GT(far_min_gap, 0.0);   // stopped before its line, and stood there through the red
+  EXPECT_LT(far_min_gap, 3.0);   // at the line (the IDM's standstill gap s0 = 2 m)
+  for (const auto& v : traffic.vehicles()) {
+    if (v.lane == 0) EXPECT_EQ(v.speed, 0.0);
+  }
+}
+
+// A queue formed in one lane on red discharges at green: the first driver starts
+// startup_delay_s after the green; each following driver startup_delay_s after the gap to the
+// driver ahead has opened enough for an IDM acceleration above startup_accel_mps2 (about
+// 0.75 s after that driver started: 1.75 s between starts in all); the stop-line headways from
+// the fifth vehicle on are the saturation headway documented in docs/design.md ("Signals").
+TEST(Signals, QueueDischargesAtGreenWithStartUpDelaysAndSaturationHeadway) {
+  const Intersection x = MakeIntersection();
+  TrafficParams p;
+  p.flow_rate_vph = 1500.0;
+  p.lane_shares = {1.0, 0.0, 0.0};
+  p.desired_speed_sd_mps = 0.0;
+  const SignalPlan plan = Plan90(45.0);  // t = 0 is 45 s into the cycle: green at t = 45 s
+  Traffic traffic(x, p, RandomStream(5), 120.0, plan);
+  const double line = x.oncoming_lanes()[0].stop_line_s;
+  std::vector<int> queue;  // ids standing at the green, front to back
+  std::map<int, double> started, crossed;
+  RunAlone(traffic, 83.0, [&](double t, const auto& before, const auto& after) {
+    if (std::abs(t - 45.0) < kStep / 2) {
+      std::vector<std::pair<double, int>> standing;
+      for (const auto& v : after) {
+        if (v.active && v.speed == 0.0 && v.s < line) standing.push_back({-v.s, v.id});
+      }
+      std::sort(standing.begin(), standing.end());
+      for (const auto& [minus_s, id] : standing) queue.push_back(id);
+    }
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      if (t > 45.0 && before[i].speed == 0.0 && after[i].speed > 0.0 &&
+          !started.count(after[i].id)) {
+        started[after[i].id] = t - kStep;  // the step at which it got its acceleration
+      }
+      if (before[i].s < line && after[i].s >= line) crossed[after[i].id] = t;
+    }
+  });
+  ASSERT_GE(queue.size(), 12u);
+  queue.resize(12);  // the ones that cross before the yellow
+  const double delay = p.signal.startup_delay_s;
+  EXPECT_NEAR(started.at(queue[0]) - 45.0, delay, 0.02);
+  double start_sum = 0.0;
+  for (std::size_t k = 1; k < queue.size(); ++k) {
+    const double interval = started.at(queue[k]) - started.at(queue[k - 1]);
+    EXPECT_GT(interval, delay + 0.3) << k;
+    EXPECT_LT(interval, delay + 0.9) << k;
+    start_sum += interval;
+  }
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 4; k < queue.size(); ++k, ++n) {
+    sum += crossed.at(queue[k]) - crossed.at(queue[k - 1]);
+  }
+  const double saturation = sum / n;
+  EXPECT_GT(saturation, 2.4);  // 2.7 s: IDM T = 1.5 s and a = 1 m/s^2 discharge slowly
+  EXPECT_LT(saturation, 3.0);
+  std::printf("queue %zu, start interval %.3f s, saturation headway %.3f s over %d\n", queue.size(),
+              start_sum / static_cast<double>(queue.size() - 1), saturation, n);
 }
 
 }  // namespace
