@@ -10,6 +10,7 @@
 #include "planner/baselines/gap_acceptance.h"
 #include "planner/baselines/potential_field.h"
 #include "planner/icmp/icmp_planner.h"
+#include "planner/signal_gate.h"
 #include "vehicles/vehicle_params.h"
 #include "world/intersection.h"
 #include "world/signal.h"
@@ -39,6 +40,7 @@ struct PlannerSpec {
   planner::IcmpOptions icmp;
   planner::GapAcceptanceOptions gap;
   planner::PotentialFieldOptions pf;
+  planner::SignalGateOptions signal;
 
   template <class V>
   void VisitFields(V&& v) {
@@ -51,6 +53,7 @@ struct PlannerSpec {
     v.Section("icmp", "intended cooperative motion planner (paper section 3)", icmp);
     v.Section("gap", "gap-acceptance baseline", gap);
     v.Section("pf", "potential-field baseline (docs/potential-field.md)", pf);
+    v.Section("signal", "every planner at a signal (planner/signal_gate.h)", signal);
   }
 };
 

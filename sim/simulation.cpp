@@ -11,6 +11,7 @@
 #include "common/random.h"
 #include "planner/drivability.h"
 #include "planner/path_speed_profile.h"
+#include "planner/signal_gate.h"
 #include "vehicles/bullet_world.h"
 #include "vehicles/tracking_controller.h"
 #include "world/traffic.h"
@@ -56,6 +57,10 @@ class Run {
     const VehicleState start =
         intersection_.EgoStart(scenario.ego.distance_to_stop_line_m, scenario.ego.speed_mps);
     ego_ = &world_.AddEgo(scenario.ego.vehicle, start);
+    if (scenario.signal.enabled) {  // every planner obeys the signal (planner/signal_gate.h)
+      planner_ = std::make_unique<planner::SignalGate>(std::move(planner_), intersection_,
+                                                       scenario.signal, scenario.planner.signal);
+    }
     log_.planner = std::string(planner_->name());
     if (scenario.simulation.check_drivability) MakeCheckers();
   }

@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "eval/metrics.h"
 #include "logs/outputs.h"
 #include "planner/baselines/gap_acceptance.h"
 
@@ -74,6 +77,62 @@ TEST(Simulation, RunOutLongerThanTheExitLegIsRejected) {
   EXPECT_NE(errors[0].find("simulation.run_out_m"), std::string::npos) << errors[0];
   s.intersection.exit_length_m = 59.0;
   EXPECT_TRUE(s.Validate().empty());
+}
+
+// The signal study's setting: the ego 50 m before its stop line at 8 m/s, `cycle_t` [s] into
+// the 90 s cycle at t = 0 (green [0, 38), yellow [38, 43), all red [43, 45), red to 90).
+Scenario AtSignal(const std::string& planner, double cycle_t, double flow) {
+  Scenario s = MediumFlow();
+  s.planner.name = planner;
+  s.duration_s = 120.0;
+  s.traffic.flow_rate_vph = flow;
+  s.intersection.exit_length_m = 60.0;
+  s.simulation.run_out_m = 50.0;
+  s.ego.distance_to_stop_line_m = 50.0;
+  s.signal.enabled = true;
+  s.signal.offset_s = std::fmod(90.0 - cycle_t, 90.0);
+  return s;
+}
+
+TEST(SignalRuns, NoPlannerPassesItsStopLineOnRed) {
+  for (const char* planner : {"icmp", "pf", "gap"}) {
+    const Scenario s = AtSignal(planner, 50.0, 600.0);  // red on arrival, green at t = 40 s
+    const RunLog log = RunScenario(s);
+    ASSERT_EQ(log.status, RunStatus::kCompleted) << planner << ": " << log.message;
+    EXPECT_TRUE(log.collisions.empty()) << planner;
+    const double line = MakeIntersection(s).ego_stop_line_s();  // front bumper at the line
+    double closest = 1e9;
+    for (const EgoSample& e : log.ego) {
+      if (s.signal.StateAt(e.state.t).phase != world::SignalPhase::kRed) continue;
+      ASSERT_LE(e.path_s, line) << planner << " at t = " << e.state.t;
+      closest = std::min(closest, line - e.path_s);
+    }
+    EXPECT_LT(closest, 1.5) << planner;  // it waited at the line (1 m short of it)
+    EXPECT_GT(log.travel_time, 40.0) << planner;
+    EXPECT_NE(eval::ComputeMetrics(log).turn_phase, "none") << planner;
+  }
+}
+
+TEST(SignalRuns, AnEgoWaitingInTheBoxClearsInTheYellowOrAllRedOnceTheStreamStops) {
+  // 1400 veh/h, 13 s of green left on arrival: no planner finds its gap in the green; each
+  // passes its stop line on green, waits in the box, and turns once the stream has stopped
+  for (const char* planner : {"icmp", "pf", "gap"}) {
+    const Scenario s = AtSignal(planner, 25.0, 1400.0);
+    const RunLog log = RunScenario(s);
+    ASSERT_EQ(log.status, RunStatus::kCompleted) << planner << ": " << log.message;
+    EXPECT_TRUE(log.collisions.empty()) << planner;
+    const eval::RunMetrics m = eval::ComputeMetrics(log);
+    EXPECT_TRUE(m.turn_phase == "yellow" || m.turn_phase == "red") << planner << m.turn_phase;
+    EXPECT_GE(m.turn_cycle_s, 38.0) << planner;
+    EXPECT_LT(m.turn_cycle_s, 45.0) << planner;  // in the yellow or the all-red
+    EXPECT_TRUE(m.no_conflict || m.pet_s > 1.0) << planner << " PET " << m.pet_s;
+    // it was past its stop line when the yellow began (t = 13 s)
+    const auto at_yellow = std::find_if(log.ego.begin(), log.ego.end(),
+                                        [](const EgoSample& e) { return e.state.t >= 13.0; });
+    ASSERT_NE(at_yellow, log.ego.end());
+    EXPECT_GT(at_yellow->path_s, MakeIntersection(s).ego_stop_line_s()) << planner;
+    EXPECT_TRUE(std::isfinite(m.travel_time_far_s)) << planner;
+  }
 }
 
 TEST(Simulation, SameScenarioAndSeedGiveByteIdenticalTracks) {
