@@ -244,8 +244,10 @@ struct IcmpPlanner::Impl {
     bool ok = false;
     Rejection rejection;  // why no path was found
     // the comfortable profile along the whole path from the ego's state (speed_to_d: comfort):
-    // it depends on the path and the ego only, so the candidates of a cycle share it
-    std::optional<SpeedPlan> comfort;
+    // it depends on the path and the ego only, so the candidates of a cycle share it; built on
+    // first use (a path whose time window is empty never needs it)
+    mutable std::optional<SpeedPlan> comfort;
+    mutable bool comfort_built = false;
   };
   // paths and their lane crossings of this cycle, by conflict point [cm]
   std::map<std::pair<long, long>, std::pair<BuiltPath, std::vector<LaneCrossing>>> path_cache;
@@ -490,7 +492,7 @@ struct IcmpPlanner::Impl {
     }
     {
       const Timed t(c, Step::kSpeedProfiles);
-      SpeedProfiles(w);
+      SpeedProfiles(c, w);
     }
     {
       const Timed t(c, Step::kChecks);
@@ -610,7 +612,6 @@ struct IcmpPlanner::Impl {
       BuiltPath built = BuildPath(c.snap.ego, c.ego_s, pc);
       std::vector<LaneCrossing> crossings;
       if (built.ok) crossings = Sweep(built.path, 0.0);
-      if (built.ok && opt.speed_to_d == SpeedToD::kComfort) built.comfort = ComfortAlong(c, built);
       cached =
           path_cache.emplace(key, std::make_pair(std::move(built), std::move(crossings))).first;
     }
@@ -662,7 +663,7 @@ struct IcmpPlanner::Impl {
 
   // Step 6: the quintic of each conflict point under the candidate's pooled normalisation, the
   // feasible ones sorted by cost.
-  void SpeedProfiles(CandidateWork& w) const {
+  void SpeedProfiles(const Cycle& c, CandidateWork& w) const {
     std::vector<SpeedProblem> problems;
     for (const PointOption& o : w.options) {
       if (o.ok) problems.push_back(o.problem);
@@ -675,6 +676,10 @@ struct IcmpPlanner::Impl {
         continue;
       }
       if (opt.speed_to_d == SpeedToD::kComfort) {
+        if (!o.path->comfort_built) {
+          o.path->comfort = ComfortAlong(c, *o.path);
+          o.path->comfort_built = true;
+        }
         if (auto whole = ComfortToD(k, o, w.norm)) w.solved.push_back(std::move(*whole));
       }
       SpeedResult r = SolveSpeed(o.problem, w.norm, opt.speed);
