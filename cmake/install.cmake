@@ -74,4 +74,5 @@ if(TURNLAB_BUILD_PYTHON)  # the module is built for one interpreter version
          ", python3 (<< ${Python_VERSION_MAJOR}.${next_minor}), python3-numpy")
   set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-distributed, python3-matplotlib")  # Dask, figures
 endif()
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "sumo")  # turnlab peer sumo (docs/sumo.md)
 include(CPack)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package turnlab needs to build, test, render and plot. Idempotent: it
+# Installs every Debian package turnlab needs to build, test, render and plot, and SUMO (the
+# peer simulator of `turnlab peer sumo`, docs/sumo.md). Idempotent: it
 # asks apt only for what is missing, and uses sudo when not run as root.
 set -euo pipefail
 
@@ -9,6 +10,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpugixml-dev
   libpng-dev libfreetype-dev fonts-dejavu-core
   ffmpeg
+  sumo
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format clang-14 libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy
