@@ -1,7 +1,7 @@
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(app_sources)
   add_executable(turnlab ${app_sources})
-  target_link_libraries(turnlab PRIVATE turnlab_study turnlab_datasets turnlab_replay
+  target_link_libraries(turnlab PRIVATE turnlab_study turnlab_datasets turnlab_replay turnlab_peer
                         turnlab_warnings)
   if(TARGET CLI11::CLI11)
     target_link_libraries(turnlab PRIVATE CLI11::CLI11)

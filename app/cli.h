@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common/error.h"
+#include "sim/scenario.h"
 
 namespace turnlab::app {
 
@@ -25,6 +26,10 @@ class BadInput : public InputError {
 
 using Action = std::function<int()>;
 
+/// The scenario a command names: embedded:NAME for a built-in scenario (so a binary alone runs
+/// one), else a file (app/run_commands.cpp).
+sim::Scenario LoadScenarioArgument(const std::string& argument);
+
 /// run, validate, demo, scenario-reference (app/run_commands.cpp).
 void AddRunCommands(CLI::App& app, Action& action);
 void AddDataCommands(CLI::App& app, Action& action);
@@ -35,5 +40,7 @@ void AddIntentCommands(CLI::App& app, Action& action);
 void AddStudyCommands(CLI::App& app, Action& action);
 /// score RUN_DIR (app/score_commands.cpp).
 void AddScoreCommands(CLI::App& app, Action& action);
+/// peer sumo SCENARIO (app/peer_commands.cpp).
+void AddPeerCommands(CLI::App& app, Action& action);
 
 }  // namespace turnlab::app

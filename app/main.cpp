@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   AddDataCommands(app, action);
   AddIntentCommands(app, action);
   AddScoreCommands(app, action);
+  AddPeerCommands(app, action);
 
   try {
     app.parse(argc, argv);

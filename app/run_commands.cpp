@@ -45,18 +45,6 @@ std::string EmbeddedNames() {
   return Join(names, ", ");
 }
 
-// The scenario a command names: embedded:NAME for a built-in scenario (so a binary alone runs
-// one), else a file.
-sim::Scenario LoadScenarioArgument(const std::string& argument) {
-  constexpr std::string_view kPrefix = "embedded:";
-  if (argument.rfind(kPrefix, 0) != 0) return sim::LoadScenarioFile(argument);
-  const std::string name = argument.substr(kPrefix.size());
-  for (const auto n : sim::EmbeddedScenarioNames()) {
-    if (n == name) return sim::LoadEmbeddedScenario(name);
-  }
-  throw BadInput(argument + ": no such built-in scenario; expected one of " + EmbeddedNames());
-}
-
 // Applies command-line overrides to a loaded scenario; bad values are bad input.
 void ApplyOverrides(sim::Scenario& s, const RunFlags& f) {
   if (!f.planner_lib.empty()) {
@@ -149,6 +137,16 @@ int FreeFlow(sim::Scenario scenario) {
 }
 
 }  // namespace
+
+sim::Scenario LoadScenarioArgument(const std::string& argument) {
+  constexpr std::string_view kPrefix = "embedded:";
+  if (argument.rfind(kPrefix, 0) != 0) return sim::LoadScenarioFile(argument);
+  const std::string name = argument.substr(kPrefix.size());
+  for (const auto n : sim::EmbeddedScenarioNames()) {
+    if (n == name) return sim::LoadEmbeddedScenario(name);
+  }
+  throw BadInput(argument + ": no such built-in scenario; expected one of " + EmbeddedNames());
+}
 
 void AddRunCommands(CLI::App& app, Action& action) {
   auto flags = std::make_shared<RunFlags>();

@@ -35,6 +35,10 @@ world::Intersection MakeIntersection(const Scenario& scenario) {
   return world::Intersection(scenario.intersection, v.box(), v.rear_overhang_m);
 }
 
+RandomStream TrafficStream(const Scenario& scenario) {
+  return RandomStream(scenario.seed).Fork("traffic");
+}
+
 namespace {
 
 constexpr double kBoxHeight = 1.5;  // [m] of the oncoming vehicles' collision boxes
@@ -46,8 +50,7 @@ class Run {
       : scenario_(scenario),
         log_(log),
         intersection_(MakeIntersection(scenario)),
-        traffic_(intersection_, scenario.traffic, RandomStream(scenario.seed).Fork("traffic"),
-                 scenario.duration_s),
+        traffic_(intersection_, scenario.traffic, TrafficStream(scenario), scenario.duration_s),
         world_(scenario.simulation.physics_dt_s, 2),
         controller_(scenario.ego.controller, scenario.ego.vehicle),
         planner_(factory ? factory(intersection_)

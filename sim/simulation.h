@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "common/random.h"
 #include "planner/planner.h"
 #include "sim/planner_registry.h"
 #include "sim/run_log.h"
@@ -17,6 +18,10 @@ namespace turnlab::sim {
 
 /// The intersection of a scenario, swept with its ego's footprint.
 world::Intersection MakeIntersection(const Scenario& scenario);
+
+/// The random stream the oncoming population of a run is drawn from (world::Traffic): the same
+/// seed gives the same vehicles to every planner and to the SUMO peer (peer/sumo_export.h).
+RandomStream TrafficStream(const Scenario& scenario);
 
 /// Makes the planner of a run, given the run's intersection.
 using PlannerFactory = std::function<std::unique_ptr<planner::Planner>(const world::Intersection&)>;

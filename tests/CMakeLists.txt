@@ -48,6 +48,7 @@ target_compile_definitions(sim_planner_plugin_test
                            PRIVATE TURNLAB_TEST_PLUGINS="${CMAKE_BINARY_DIR}/plugins")
 turnlab_folder_tests(eval LIBS turnlab_eval turnlab_logs)  # metrics as summary.json holds them
 turnlab_folder_tests(logs LIBS turnlab_logs)
+turnlab_folder_tests(peer LIBS turnlab_peer turnlab_logs pugixml::pugixml)
 turnlab_folder_tests(study LIBS turnlab_study)
 turnlab_folder_tests(datasets LIBS turnlab_datasets turnlab_logs)  # run_tracks: tracks.csv read back
 turnlab_folder_tests(render LIBS turnlab_render)

@@ -23,3 +23,7 @@ turnlab_add_test(app_plugin_cli_test SOURCES plugin_cli_test.cpp LIBS turnlab_co
 add_dependencies(app_plugin_cli_test turnlab test_window_planner test_other_abi_plugin)
 target_compile_definitions(app_plugin_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>"
                            TURNLAB_TEST_PLUGINS="${CMAKE_BINARY_DIR}/plugins")
+
+turnlab_add_test(app_peer_cli_test SOURCES peer_cli_test.cpp LIBS turnlab_common nlohmann_json::nlohmann_json)
+add_dependencies(app_peer_cli_test turnlab)
+target_compile_definitions(app_peer_cli_test PRIVATE TURNLAB_CLI="$<TARGET_FILE:turnlab>")
