@@ -31,6 +31,7 @@
 #include "common/atomic_file.h"
 #include "common/embedded_file.h"
 #include "logs/outputs.h"
+#include "peer/sumo_peer.h"
 #include "planner/icmp/icmp_planner.h"
 #include "sim/planner_plugin.h"
 #include "sim/simulation.h"
@@ -122,12 +123,24 @@ fs::path RecordPath(const fs::path& out, const std::string& id) {
   return out / "runs" / (id + ".json");
 }
 
+// SUMO's left-turner on the run's scenario (peer/sumo_peer.h), its SUMO files kept in
+// runs/RUN_ID/sumo/ with --keep-logs and removed otherwise.
+sim::RunLog RunPeer(const study::StudyRun& run, const fs::path& out, bool keep_logs) {
+  const fs::path work =
+      keep_logs ? out / "runs" / run.id / "sumo" : out / "runs" / (run.id + ".sumo");
+  sim::RunLog log = peer::RunSumoPeer(run.resolved, peer::SumoOptions{}, work);
+  std::error_code ec;
+  if (!keep_logs) fs::remove_all(work, ec);
+  return log;
+}
+
 // The body of one run's process: simulate, score, write the record (and the logs of the case
 // run, or of every run with --keep-logs).
 void RunOne(const study::StudyRun& run, const fs::path& out, bool keep_logs, bool is_case) {
   study::RunRecord record;
   try {
-    const sim::RunLog log = sim::RunScenario(run.resolved);
+    const sim::RunLog log =
+        study::IsPeer(run.planner) ? RunPeer(run, out, keep_logs) : sim::RunScenario(run.resolved);
     record = study::MakeRunRecord(run, log);
     for (const auto& [dir, wanted] :
          {std::pair{out / "case", is_case}, std::pair{out / "runs" / run.id, keep_logs}}) {

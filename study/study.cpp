@@ -19,6 +19,7 @@
 #include "common/yaml_text.h"
 #include "eval/metrics.h"
 #include "eval/tracking.h"
+#include "peer/sumo_outputs.h"
 #include "sim/embedded_scenarios.h"
 #include "sim/scenario_loader.h"
 #include "sim/simulation.h"
@@ -286,7 +287,8 @@ StudySpec LoadStudyText(std::string_view yaml, const std::string& source_name,
     }
   }
 
-  const std::vector<std::string> known_planners = PlannerNames();
+  std::vector<std::string> known_planners = PlannerNames();
+  known_planners.emplace_back(peer::kSumoPeerName);  // SUMO's left-turner (docs/sumo.md)
   if (const YAML::Node p = root["planners"]; !p) {
     ctx.Fail(0, "planners", "missing: expected a list of planner names");
   } else if (!p.IsSequence() || p.size() == 0) {
@@ -524,7 +526,8 @@ std::vector<StudyRun> ExpandStudy(const StudySpec& spec) {
           run.id = cell.name + (points > 1 ? "-p" + std::to_string(p) : std::string()) + "-" +
                    scenario_no + "-" + planner;
           run.resolved = resolved;
-          run.resolved.planner.name = planner;
+          // a peer drives its own ego: the scenario keeps its planner (scenario.yaml stays valid)
+          if (!IsPeer(planner)) run.resolved.planner.name = planner;
           run.swept = swept;
           runs.push_back(std::move(run));
         }
@@ -533,6 +536,8 @@ std::vector<StudyRun> ExpandStudy(const StudySpec& spec) {
   }
   return runs;
 }
+
+bool IsPeer(std::string_view planner) { return planner == peer::kSumoPeerName; }
 
 std::vector<StudyRun> ShardOf(std::vector<StudyRun> runs, int shard, int count) {
   if (count < 1 || shard < 1 || shard > count) {

@@ -97,6 +97,10 @@ struct StudyRun {
 /// naming the study file and the setting when a resolved scenario is invalid.
 std::vector<StudyRun> ExpandStudy(const StudySpec& spec);
 
+/// Whether `planner` names a peer simulator's left-turner rather than a planner: `sumo`
+/// (peer/sumo_peer.h), which a study runs on the same scenarios as its planners.
+bool IsPeer(std::string_view planner);
+
 /// The runs of shard `shard` (1-based) of `count`: every count-th run, so shards are balanced
 /// and their union is the whole study. Throws std::invalid_argument unless 1 <= shard <= count.
 std::vector<StudyRun> ShardOf(std::vector<StudyRun> runs, int shard, int count);

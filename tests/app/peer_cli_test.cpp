@@ -58,6 +58,23 @@ TEST_F(PeerCli, RunFolderIsScoredAndRenderedLikeARun) {
   EXPECT_TRUE(fs::exists(dir_ / "frames" / "frame_000000.png"));
 }
 
+TEST_F(PeerCli, StudyRunsSumoBesideAPlannerOnTheSameScenarios) {
+  Write("small.yaml", kSmall);
+  const fs::path study = Write("study.yaml",
+                               "scenario: small.yaml\nplanners: [gap, sumo]\nseed: 4\n"
+                               "scenarios: 2\nset: {duration_s: 30}\n");
+  const fs::path out = dir_ / "study";
+  const Result r = Cli("study " + study.string() + " --jobs 2 --no-figures --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = Slurp(out / "results.csv");
+  for (const char* id : {"all-000-gap", "all-000-sumo", "all-001-gap", "all-001-sumo"}) {
+    EXPECT_NE(csv.find(std::string("\n") + id + ","), std::string::npos) << id << "\n" << csv;
+  }
+  EXPECT_EQ(csv.find(",error,"), std::string::npos) << csv;
+  EXPECT_NE(Slurp(out / "table.md").find("sumo"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "runs" / "all-000-sumo.sumo"));  // SUMO's files removed
+}
+
 TEST_F(PeerCli, MissingSumoExitsTwoSayingWhatToInstall) {
   const fs::path scenario = Write("small.yaml", kSmall);
   const Result r = Cli("peer sumo " + scenario.string() + " --sumo " + (dir_ / "nosumo").string() +

@@ -80,6 +80,20 @@ TEST(StudyFile, EveryScenarioRunsWithEveryPlannerOnTheSameSeedAndDraws) {
   EXPECT_EQ(runs.front().id, "low-000-icmp");
 }
 
+TEST(StudyFile, SumoIsARowOnTheSameScenariosKeepingTheScenariosPlanner) {
+  const auto runs = ExpandStudy(Load("scenario: default\nplanners: [pf, sumo]\nscenarios: 2\n"));
+  ASSERT_EQ(runs.size(), 4u);
+  for (std::size_t i = 0; i < runs.size(); i += 2) {
+    EXPECT_EQ(runs[i + 1].planner, "sumo");
+    EXPECT_EQ(runs[i + 1].id, runs[i].id.substr(0, runs[i].id.size() - 2) + "sumo");
+    EXPECT_EQ(runs[i + 1].resolved.seed, runs[i].resolved.seed);
+    // SUMO drives its own ego: the scenario's planner name stays a valid one
+    EXPECT_EQ(runs[i + 1].resolved.planner.name, "icmp");
+  }
+  EXPECT_TRUE(IsPeer("sumo"));
+  EXPECT_FALSE(IsPeer("gap"));
+}
+
 TEST(StudyFile, ExpansionIsReproducibleAndFollowsTheStudySeed) {
   const auto a = ExpandStudy(Load(kTwoCells));
   const auto b = ExpandStudy(Load(kTwoCells));
