@@ -1,6 +1,8 @@
 #include "peer/sumo_outputs.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -75,6 +77,32 @@ pugi::xml_document Parse(std::string_view xml, const std::string& source) {
   return doc;
 }
 
+// The collisions of the ego in SUMO's collision output, where the ego was at each.
+std::vector<sim::CollisionRecord> EgoCollisions(std::string_view xml,
+                                                const std::vector<sim::EgoSample>& ego) {
+  std::vector<sim::CollisionRecord> out;
+  const pugi::xml_document collisions = Parse(xml, "collisions.xml");
+  for (const pugi::xml_node c : collisions.child("collisions").children("collision")) {
+    const std::string collider = c.attribute("collider").as_string();
+    const std::string victim = c.attribute("victim").as_string();
+    if (collider != "ego" && victim != "ego") continue;
+    const bool ego_first = collider == "ego";
+    sim::CollisionRecord r;
+    r.t = c.attribute("time").as_double();
+    r.vehicle_id = std::atoi((ego_first ? victim : collider).c_str());
+    r.ego_speed = c.attribute(ego_first ? "colliderSpeed" : "victimSpeed").as_double();
+    r.vehicle_speed = c.attribute(ego_first ? "victimSpeed" : "colliderSpeed").as_double();
+    for (const sim::EgoSample& e : ego) {
+      if (e.state.t >= r.t - 1e-9) {
+        r.point = e.state.position;
+        break;
+      }
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
 }  // namespace
 
 sim::RunLog ReadSumoRun(const sim::Scenario& scenario, std::string_view fcd_xml,
@@ -137,44 +165,48 @@ sim::RunLog ReadSumoRun(const sim::Scenario& scenario, std::string_view fcd_xml,
   if (log.ego.empty()) throw RunError(fcd_source + ": SUMO never inserted the ego");
   Differentiate(log.ego, x, vp.wheelbase_m);
   log.end_time = log.ego.back().state.t;
+  log.collisions = EgoCollisions(collisions_xml, log.ego);
+
+  // the run ends where turnlab's would: at D, or simulation.run_out_m past it, or at the first
+  // collision (SUMO drives on: its collisions are only reported)
+  const double run_out = scenario.simulation.run_out_m;
+  bool finished = false;
+  for (const sim::EgoSample& e : log.ego) {
+    finished = run_out > 0.0 ? e.path_s >= x.exit_line_s() + run_out
+                             : log.travel_time >= 0.0 && e.state.t >= log.travel_time;
+    if (finished) {
+      log.end_time = e.state.t;
+      break;
+    }
+  }
+  if (!log.collisions.empty()) log.end_time = std::min(log.end_time, log.collisions.front().t);
+  std::erase_if(log.collisions,
+                [&](const sim::CollisionRecord& c) { return c.t > log.end_time + 1e-9; });
+  std::erase_if(log.ego, [&](const sim::EgoSample& e) { return e.state.t > log.end_time + 1e-9; });
+  if (log.travel_time > log.end_time) log.travel_time = -1.0;
   while (!log.record_times.empty() && log.record_times.back() > log.end_time + 1e-9) {
     log.record_times.pop_back();
   }
   std::erase_if(log.vehicles,
                 [&](const sim::VehicleSample& s) { return s.t > log.end_time + 1e-9; });
-  for (const auto& [id, outcome] : drivers) log.drivers.push_back(outcome);
-
-  // collisions of the ego, where the ego was at that step
-  const pugi::xml_document collisions = Parse(collisions_xml, "collisions.xml");
-  for (const pugi::xml_node c : collisions.child("collisions").children("collision")) {
-    const std::string collider = c.attribute("collider").as_string();
-    const std::string victim = c.attribute("victim").as_string();
-    if (collider != "ego" && victim != "ego") continue;
-    const bool ego_first = collider == "ego";
-    sim::CollisionRecord r;
-    r.t = c.attribute("time").as_double();
-    r.vehicle_id = std::stoi(ego_first ? victim : collider);
-    r.ego_speed = c.attribute(ego_first ? "colliderSpeed" : "victimSpeed").as_double();
-    r.vehicle_speed = c.attribute(ego_first ? "victimSpeed" : "colliderSpeed").as_double();
-    for (const sim::EgoSample& e : log.ego) {
-      if (e.state.t >= r.t - 1e-9) {
-        r.point = e.state.position;
-        break;
-      }
-    }
-    log.collisions.push_back(r);
+  for (const auto& [id, outcome] : drivers) {
+    if (outcome.spawn_time <= log.end_time + 1e-9) log.drivers.push_back(outcome);
   }
 
   if (!log.collisions.empty()) {
     log.status = sim::RunStatus::kCollision;
     log.message = "SUMO reported a collision of the ego with vehicle " +
                   std::to_string(log.collisions.front().vehicle_id);
-  } else if (log.travel_time >= 0.0) {
+  } else if (finished) {
     log.status = sim::RunStatus::kCompleted;
-    log.message = "SUMO's left-turner crossed the exit line";
+    log.message = run_out > 0.0 ? "SUMO's left-turner crossed the exit line and ran out"
+                                : "SUMO's left-turner crossed the exit line";
+  } else if (log.travel_time >= 0.0) {
+    log.status = sim::RunStatus::kTimeout;
+    log.message = "SUMO's left-turner did not finish its run-out within the simulated time";
   } else {
     log.status = sim::RunStatus::kTimeout;
-    log.message = "SUMO's left-turner did not cross within duration_s";
+    log.message = "SUMO's left-turner did not cross within the simulated time";
   }
   return log;
 }
@@ -185,7 +217,10 @@ double SsmMinPet(std::string_view ssm_xml, const std::string& source) {
   for (const pugi::xml_node c : doc.child("SSMLog").children("conflict")) {
     const pugi::xml_node pet = c.child("PET");
     if (!pet) continue;
-    const double value = pet.attribute("value").as_double(std::numeric_limits<double>::quiet_NaN());
+    const char* text = pet.attribute("value").as_string();  // "NA" when no PET was measured
+    char* end = nullptr;
+    const double value = std::strtod(text, &end);
+    if (end == text || *end != '\0') continue;
     if (std::isfinite(value) && !(value >= least)) least = value;
   }
   return least;

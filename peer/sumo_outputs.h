@@ -18,11 +18,13 @@ namespace turnlab::peer {
 inline constexpr std::string_view kSumoPeerName = "sumo";
 
 /// The run log of `scenario` from SUMO's FCD output (every step, with accelerations) and its
-/// collision output: the ego at every step it was in the network, the oncoming vehicles at the
-/// scenario's recording instants, status completed once the ego's rear axle crosses the exit line
-/// D (travel time then), collision at its first collision, timeout otherwise; the drivers are the
-/// oncoming vehicles SUMO inserted, with their turnlab traits and no decision (SUMO's drivers keep
-/// their priority). Throws RunError naming `fcd_source` when the FCD is not XML or holds no ego.
+/// collision output: the ego at every step, the oncoming vehicles at the scenario's recording
+/// instants, up to where `turnlab run` would end: when the ego's rear axle crosses the exit line
+/// D (status completed, the travel time), or simulation.run_out_m past D along the nominal
+/// path, at the ego's first collision (status collision), else at SUMO's end (timeout). The
+/// drivers are the oncoming vehicles SUMO inserted by then, with their turnlab traits and no
+/// decision (SUMO's drivers keep their priority). Throws RunError naming `fcd_source` when the
+/// FCD is not XML or holds no ego.
 sim::RunLog ReadSumoRun(const sim::Scenario& scenario, std::string_view fcd_xml,
                         std::string_view collisions_xml, const std::string& fcd_source);
 

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -161,6 +162,8 @@ sim::RunLog RunSumoPeer(const sim::Scenario& scenario, const SumoOptions& option
                                   "fcd.xml",
                                   "--fcd-output.acceleration",
                                   "true",
+                                  "--fcd-output.attributes",
+                                  "x,y,angle,speed,acceleration",
                                   "--device.ssm.explicit",
                                   "ego",
                                   "--device.ssm.measures",
@@ -183,9 +186,24 @@ sim::RunLog RunSumoPeer(const sim::Scenario& scenario, const SumoOptions& option
     WriteFileAtomic(dir / "signal.add.xml", input.additional);
     run.insert(run.end(), {"--additional-files", "signal.add.xml"});
   }
-  RunChild(run, dir, dir / "sumo.log", options.time_limit_s);
-  return ReadSumoRun(scenario, ReadText(dir / "fcd.xml"), ReadText(dir / "collisions.xml"),
-                     (dir / "fcd.xml").string());
+  // SUMO cannot stop when its ego is done: it runs to a horizon, doubled (same seed, same first
+  // seconds) until the ego has finished or duration_s is reached
+  const auto end_arg =
+      static_cast<std::size_t>(std::find(run.begin(), run.end(), "--end") - run.begin()) + 1;
+  double horizon =
+      std::min(scenario.duration_s,
+               options.first_horizon_s + (scenario.signal.enabled ? scenario.signal.cycle_s : 0.0));
+  while (true) {
+    run[end_arg] = FormatExact(horizon);
+    RunChild(run, dir, dir / "sumo.log", options.time_limit_s);
+    sim::RunLog log = ReadSumoRun(scenario, ReadText(dir / "fcd.xml"),
+                                  ReadText(dir / "collisions.xml"), (dir / "fcd.xml").string());
+    const bool ego_left = log.ego.back().state.t < horizon - 1.0;
+    if (log.status != sim::RunStatus::kTimeout || ego_left || horizon >= scenario.duration_s) {
+      return log;
+    }
+    horizon = std::min(scenario.duration_s, 2.0 * horizon);
+  }
 }
 
 }  // namespace turnlab::peer

@@ -16,6 +16,9 @@ struct SumoOptions {
   std::string sumo = "sumo";              // program name (looked up on the PATH) or path
   std::string netconvert = "netconvert";  // likewise
   double time_limit_s = 600.0;            // [s] wall time allowed to each child process
+  // SUMO cannot stop when its ego is done: it first runs this long (plus a signal cycle), and
+  // twice as long again until the ego has finished or duration_s is reached
+  double first_horizon_s = 30.0;  // [s] of simulated time
 };
 
 /// The program `tool` (a path when it holds a '/', else looked up on the PATH). Throws
@@ -23,7 +26,9 @@ struct SumoOptions {
 std::string FindTool(const std::string& tool, const std::string& flag);
 
 /// Exports `scenario` into `work_dir` (created), builds its network with netconvert and runs
-/// sumo on it with a step of simulation.physics_dt_s up to duration_s; every input and output
+/// sumo on it with a step of simulation.physics_dt_s (up to duration_s, in doubling horizons:
+/// the same seed gives the same first seconds, so the log is that of one run to duration_s
+/// ended where turnlab's run would end); every input and output
 /// stays in `work_dir`. Returns SUMO's run as a log (peer/sumo_outputs.h). Throws InputError for
 /// a missing tool or a scenario SUMO cannot represent (exit 2), RunError with the tail of the
 /// child's output when netconvert or sumo fails or overruns its time limit (exit 1).

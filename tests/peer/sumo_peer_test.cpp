@@ -13,6 +13,7 @@
 #include "eval/metrics.h"
 #include "logs/outputs.h"
 #include "peer/sumo_export.h"
+#include "peer/sumo_outputs.h"
 #include "sim/simulation.h"
 #include "world/traffic.h"
 
@@ -144,6 +145,52 @@ TEST(SumoPeer, RunStartsFromTurnlabsStatesAndCompletesTheTurn) {
   EXPECT_EQ(m.crossed, 1);
   EXPECT_FALSE(m.jerk_samples.empty());
   fs::remove_all(dir);
+}
+
+TEST(SumoPeer, RunEndsAtTheExitLineOrAfterTheRunOutWithTurnlabsSignalMetrics) {
+  sim::Scenario s = Small(true);
+  const fs::path dir = TempDir("runout");
+  const sim::RunLog at_d = RunSumoPeer(s, {}, dir);
+  ASSERT_EQ(at_d.status, sim::RunStatus::kCompleted) << at_d.message;
+  EXPECT_DOUBLE_EQ(at_d.end_time, at_d.travel_time);  // as turnlab run: the run ends at D
+  EXPECT_DOUBLE_EQ(at_d.ego.back().state.t, at_d.end_time);
+  s.intersection.exit_length_m = 70.0;
+  s.simulation.run_out_m = 55.0;
+  const sim::RunLog far = RunSumoPeer(s, {}, dir);
+  ASSERT_EQ(far.status, sim::RunStatus::kCompleted) << far.message;
+  const eval::RunMetrics m = eval::ComputeMetrics(far);
+  EXPECT_GT(m.travel_time_far_s, m.travel_time_s + 2.0);
+  EXPECT_LE(m.travel_time_far_s, far.end_time + 1e-9);
+  const world::SignalPhase phase = s.signal.StateAt(m.first_zone_t).phase;
+  EXPECT_EQ(m.turn_phase, world::PhaseName(phase));
+  fs::remove_all(dir);
+}
+
+TEST(SumoPeer, DoublingHorizonsGiveTheLogOfOneRunToTheEnd) {
+  sim::Scenario s = Small(true);
+  s.signal.offset_s = 20.0;  // the ego waits for the next green: past the first horizon
+  s.duration_s = 90.0;
+  const fs::path dir = TempDir("horizon");
+  SumoOptions once;
+  once.first_horizon_s = s.duration_s;
+  SumoOptions doubling;
+  doubling.first_horizon_s = 1.0;
+  const sim::RunLog a = RunSumoPeer(s, once, dir), b = RunSumoPeer(s, doubling, dir);
+  ASSERT_EQ(a.status, sim::RunStatus::kCompleted) << a.message;
+  EXPECT_GT(a.end_time, 1.0 + s.signal.cycle_s);
+  EXPECT_EQ(logs::EgoCsv(a), logs::EgoCsv(b));
+  EXPECT_EQ(logs::TracksCsv(a), logs::TracksCsv(b));
+  fs::remove_all(dir);
+}
+
+TEST(SumoPeer, SsmPetIsTheLeastMeasuredOneAndNotAMissingOne) {
+  const std::string xml =
+      "<SSMLog><conflict ego=\"ego\" foe=\"1\"><PET time=\"NA\" value=\"NA\"/></conflict>"
+      "<conflict ego=\"ego\" foe=\"2\"><PET time=\"3\" value=\"2.50\"/></conflict>"
+      "<conflict ego=\"ego\" foe=\"3\"><PET time=\"4\" value=\"1.75\"/></conflict></SSMLog>";
+  EXPECT_DOUBLE_EQ(SsmMinPet(xml, "ssm.xml"), 1.75);
+  EXPECT_TRUE(std::isnan(SsmMinPet("<SSMLog/>", "ssm.xml")));
+  EXPECT_THROW(SsmMinPet("<SSMLog>", "ssm.xml"), RunError);
 }
 
 TEST(SumoPeer, SameScenarioGivesByteIdenticalLogs) {
