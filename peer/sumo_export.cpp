@@ -192,17 +192,28 @@ std::string VTypeXml(const std::string& id, const world::IdmParams& idm, double 
 // the road at t = 0 where turnlab puts it (one already past the box on the exit edge), a flow
 // arrival at the lane start at its arrival time.
 std::vector<SumoDeparture> Departures(const sim::Scenario& s, const world::Intersection& x) {
-  const world::Traffic traffic(x, s.traffic, sim::TrafficStream(s), s.duration_s);
+  const world::Traffic traffic = sim::MakeTraffic(s, x);
   const double approach = s.intersection.approach_length_m;
   const double box = 2.0 * x.stop_line_distance();  // the junction, stop line to stop line
   std::vector<SumoDeparture> out;
   const auto& e = s.ego.vehicle;
   out.push_back({"ego", "S_in", s.intersection.ego_lane, 0.0,
                  approach - s.ego.distance_to_stop_line_m, s.ego.speed_mps,
-                 s.traffic.idm.desired_speed_mps, e.length_m, e.width_m});
+                 s.traffic.idm.desired_speed_mps, e.length_m, e.width_m, true});
   for (const world::OncomingVehicle& v : traffic.vehicles()) {
-    SumoDeparture d{std::to_string(v.id), "N_in",       v.lane,     v.spawn_time, v.s, v.speed,
-                    v.desired_speed,      v.box.length, v.box.width};
+    // on the road at t = 0 (prefilled, listed, or entered during a signal's warm-up), or
+    // arriving at the lane start (at its time, or at once when it waited for room before t = 0)
+    SumoDeparture d;
+    d.id = std::to_string(v.id);
+    d.edge = "N_in";
+    d.lane = v.lane;
+    d.on_road = v.active || v.s > 0.0;
+    d.depart_s = d.on_road ? 0.0 : std::max(v.spawn_time, 0.0);
+    d.pos_m = v.s;
+    d.speed_mps = v.speed;
+    d.max_speed_mps = v.desired_speed;
+    d.length_m = v.box.length;
+    d.width_m = v.box.width;
     if (v.s > approach) {  // in or past the box at t = 0: from the exit edge's start on
       d.edge = "S_out";
       d.pos_m = std::clamp(v.s - approach - box, v.box.length, approach);
@@ -237,8 +248,8 @@ std::string RoutesXml(const sim::Scenario& s, const std::vector<SumoDeparture>& 
     // on the road at t = 0: inserted as turnlab has it, without SUMO's checks; an arrival
     // waits for a safe gap to its leader at the lane start, as in turnlab, but without SUMO's
     // look-ahead speed checks, which discard (not delay) a vehicle at its desired speed
-    out += d->depart_s <= 0.0 ? " insertionChecks=\"none\""
-                              : " insertionChecks=\"collision leaderGap followerGap\"";
+    out += d->on_road ? " insertionChecks=\"none\""
+                      : " insertionChecks=\"collision leaderGap followerGap\"";
     out += "/>\n";
   }
   return out + "</routes>\n";
@@ -298,6 +309,7 @@ std::vector<SumoDeparture> ParseRoutes(std::string_view xml, const std::string& 
     d.max_speed_mps = t.attribute("maxSpeed").as_double();
     d.length_m = t.attribute("length").as_double();
     d.width_m = t.attribute("width").as_double();
+    d.on_road = std::string(v.attribute("insertionChecks").as_string()) == "none";
     out.push_back(d);
   }
   return out;

@@ -29,6 +29,7 @@ struct SumoDeparture {
   double max_speed_mps = 0;  // [m/s] desired speed (the IDM v0 of its vType)
   double length_m = 0.0;     // [m]
   double width_m = 0.0;      // [m]
+  bool on_road = false;      // on the road at t = 0: inserted without SUMO's insertion checks
 };
 
 /// The SUMO input files of a scenario, as text, and what they insert.

@@ -111,8 +111,7 @@ sim::RunLog ReadSumoRun(const sim::Scenario& scenario, std::string_view fcd_xml,
   log.scenario = scenario;
   log.planner = std::string(kSumoPeerName);
   const world::Intersection x = sim::MakeIntersection(scenario);
-  const world::Traffic traffic(x, scenario.traffic, sim::TrafficStream(scenario),
-                               scenario.duration_s);
+  const world::Traffic traffic = sim::MakeTraffic(scenario, x);
   const auto& population = traffic.vehicles();
   const auto& vp = scenario.ego.vehicle;
   const double record_dt = scenario.simulation.record_dt_s;

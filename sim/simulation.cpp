@@ -36,8 +36,9 @@ world::Intersection MakeIntersection(const Scenario& scenario) {
   return world::Intersection(scenario.intersection, v.box(), v.rear_overhang_m);
 }
 
-RandomStream TrafficStream(const Scenario& scenario) {
-  return RandomStream(scenario.seed).Fork("traffic");
+world::Traffic MakeTraffic(const Scenario& scenario, const world::Intersection& intersection) {
+  return world::Traffic(intersection, scenario.traffic, RandomStream(scenario.seed).Fork("traffic"),
+                        scenario.duration_s, scenario.signal, scenario.simulation.physics_dt_s);
 }
 
 namespace {
@@ -51,7 +52,7 @@ class Run {
       : scenario_(scenario),
         log_(log),
         intersection_(MakeIntersection(scenario)),
-        traffic_(intersection_, scenario.traffic, TrafficStream(scenario), scenario.duration_s),
+        traffic_(MakeTraffic(scenario, intersection_)),
         world_(scenario.simulation.physics_dt_s, 2),
         controller_(scenario.ego.controller, scenario.ego.vehicle),
         planner_(factory ? factory(intersection_)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <pugixml.hpp>
 #include <string>
@@ -37,13 +38,15 @@ void ExpectRoutesCarryTurnlabsPopulation(const sim::Scenario& s) {
   const SumoExport e = ExportScenario(s);
   const auto parsed = ParseRoutes(e.routes, "routes.rou.xml", s.intersection);
   const world::Intersection x = sim::MakeIntersection(s);
-  const world::Traffic traffic(x, s.traffic, sim::TrafficStream(s), s.duration_s);
+  const world::Traffic traffic = sim::MakeTraffic(s, x);
   ASSERT_EQ(parsed.size(), traffic.vehicles().size() + 1);  // and the ego
   const double approach = s.intersection.approach_length_m;
   for (const world::OncomingVehicle& v : traffic.vehicles()) {
     const SumoDeparture& d = Find(parsed, std::to_string(v.id));
     EXPECT_EQ(d.lane, v.lane) << v.id;
-    EXPECT_EQ(d.depart_s, v.spawn_time) << v.id;
+    const bool on_road = v.active || v.s > 0.0;
+    EXPECT_EQ(d.on_road, on_road) << v.id;
+    EXPECT_EQ(d.depart_s, on_road ? 0.0 : std::max(v.spawn_time, 0.0)) << v.id;
     EXPECT_EQ(d.speed_mps, v.speed) << v.id;
     EXPECT_EQ(d.max_speed_mps, v.desired_speed) << v.id;
     EXPECT_EQ(d.length_m, v.box.length) << v.id;
@@ -65,7 +68,18 @@ void ExpectRoutesCarryTurnlabsPopulation(const sim::Scenario& s) {
 }
 
 TEST(SumoExport, RoutesRoundTripTurnlabsPrefilledFlow) {
-  ExpectRoutesCarryTurnlabsPopulation(Flow(1400.0, true));
+  ExpectRoutesCarryTurnlabsPopulation(Flow(1400.0, false));
+}
+
+TEST(SumoExport, RoutesRoundTripTheRoadAfterTheSignalsWarmUp) {
+  const sim::Scenario s = Flow(1400.0, true);
+  ExpectRoutesCarryTurnlabsPopulation(s);
+  // the warm-up leaves a queue standing at the red: inserted standing where turnlab has it
+  const world::Intersection x = sim::MakeIntersection(s);
+  const world::Traffic traffic = sim::MakeTraffic(s, x);
+  int standing = 0;
+  for (const auto& v : traffic.vehicles()) standing += v.active && v.speed == 0.0 ? 1 : 0;
+  EXPECT_GT(standing, 0);
 }
 
 TEST(SumoExport, RoutesRoundTripListedVehiclesAndTheFlowBehindThem) {

@@ -118,7 +118,7 @@ TEST(SumoPeer, RunStartsFromTurnlabsStatesAndCompletesTheTurn) {
   EXPECT_NEAR(log.ego[0].state.position.y, start.position.y, 0.01);
   EXPECT_NEAR(log.ego[0].state.speed, s.ego.speed_mps, 1e-6);
   // every oncoming vehicle on the road at t = 0 where turnlab puts it
-  const world::Traffic traffic(x, s.traffic, sim::TrafficStream(s), s.duration_s);
+  const world::Traffic traffic = sim::MakeTraffic(s, x);
   int at_start = 0;
   for (const world::OncomingVehicle& v : traffic.vehicles()) {
     if (v.spawn_time > 0.0 || v.s > s.intersection.approach_length_m) continue;
