@@ -3,12 +3,13 @@
 # 50 m before its stop line and the run goes on 50 m past the exit line D, the lines of
 # travel_time_far_s (docs/metrics.md). Each scenario draws the instant of the cycle at which the
 # ego starts (offset_s uniform over the cycle), so the isolated turns sweep the whole cycle;
-# ICMP, PF and gap acceptance drive the same scenarios.
+# ICMP, PF and gap acceptance drive the same scenarios, and SUMO's left-turner (docs/sumo.md)
+# turns on them.
 #   turnlab study assets/studies/signal.yaml --jobs 2 --out out/studies/signal
 # docs/results.md has the latest table.
 name: signal
 scenario: default
-planners: [icmp, pf, gap]
+planners: [icmp, pf, gap, sumo]
 seed: 2026
 scenarios: 20              # per flow
 set:
