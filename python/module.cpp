@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <condition_variable>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -22,6 +23,7 @@
 #include "eval/metrics.h"
 #include "logs/outputs.h"
 #include "logs/run_folder.h"
+#include "peer/sumo_peer.h"
 #include "sim/embedded_scenarios.h"
 #include "sim/planner_plugin.h"
 #include "sim/scenario_loader.h"
@@ -363,6 +365,19 @@ class StudyPlan {
     return !fc.planner.empty() && r.cell == fc.cell && r.scenario == fc.scenario &&
            r.planner == fc.planner && r.point == 0;
   }
+  // SUMO's left-turner on the run's scenario (peer/sumo_peer.h), in a temporary folder.
+  static sim::RunLog RunPeer(const study::StudyRun& run) {
+    std::string dir = (std::filesystem::temp_directory_path() / "turnlab_peer_XXXXXX").string();
+    if (mkdtemp(dir.data()) == nullptr) throw RunError("cannot create a folder for SUMO's files");
+    struct Remove {
+      std::string dir;
+      ~Remove() {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+      }
+    } remove{dir};
+    return peer::RunSumoPeer(run.resolved, peer::SumoOptions{}, dir);
+  }
   // Simulates run `i`: its record (RecordJson) and, when `with_files`, its run folder's files.
   std::pair<std::string, std::optional<std::map<std::string, std::string>>> Run(std::size_t i,
                                                                                 bool with_files) {
@@ -370,7 +385,8 @@ class StudyPlan {
     study::RunRecord record;
     std::optional<std::map<std::string, std::string>> files;
     try {
-      const sim::RunLog log = sim::RunScenario(run.resolved);
+      const sim::RunLog log =
+          study::IsPeer(run.planner) ? RunPeer(run) : sim::RunScenario(run.resolved);
       record = study::MakeRunRecord(run, log);
       if (with_files) {
         files = std::map<std::string, std::string>{

@@ -77,6 +77,16 @@ class TurnlabModule(unittest.TestCase):
         self.assertAlmostEqual(rescored["pet_s"], live["pet_s"], delta=0.02)
         self.assertAlmostEqual(rescored["jerk_rms"], live["jerk_rms"], delta=2e-3)
 
+    def test_study_plan_runs_sumo_as_the_peer_not_the_scenarios_planner(self):
+        import json
+        from turnlab import _turnlab
+        text = "scenario: default\nplanners: [icmp, sumo]\nscenarios: 1\nset: {duration_s: 20}\n"
+        plan = _turnlab.StudyPlan(text, "s.yaml", ".", False)
+        icmp, sumo = (json.loads(plan.run(i, False)[0])["row"] for i in range(2))
+        self.assertEqual(sumo["planner"], "sumo")
+        self.assertNotEqual(icmp["planner_cycles"], "0")
+        self.assertEqual(sumo["planner_cycles"], "0")  # SUMO's driver, no planning cycle
+
     def test_scenario_fields_are_set_by_dotted_path_with_the_file_checks(self):
         s = turnlab.Scenario("embedded:low_flow").set({"seed": 7, "traffic.flow_rate_vph": 500})
         self.assertEqual((s.name, s.seed), ("low_flow", 7))
