@@ -37,6 +37,11 @@ world::Intersection MakeIntersection(const Scenario& scenario) {
   return world::Intersection(scenario.intersection, v.box(), v.rear_overhang_m);
 }
 
+world::Traffic MakeTraffic(const Scenario& scenario, const world::Intersection& intersection) {
+  return world::Traffic(intersection, scenario.traffic, RandomStream(scenario.seed).Fork("traffic"),
+                        scenario.duration_s, scenario.signal, scenario.simulation.physics_dt_s);
+}
+
 namespace {
 
 constexpr double kBoxHeight = 1.5;  // [m] of the oncoming vehicles' collision boxes
@@ -48,8 +53,7 @@ class Run {
       : scenario_(scenario),
         log_(log),
         intersection_(MakeIntersection(scenario)),
-        traffic_(intersection_, scenario.traffic, RandomStream(scenario.seed).Fork("traffic"),
-                 scenario.duration_s, scenario.signal, scenario.simulation.physics_dt_s),
+        traffic_(MakeTraffic(scenario, intersection_)),
         world_(scenario.simulation.physics_dt_s, 2),
         controller_(scenario.ego.controller, scenario.ego.vehicle),
         planner_(factory ? factory(intersection_)

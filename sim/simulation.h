@@ -12,11 +12,17 @@
 #include "sim/run_log.h"
 #include "sim/scenario.h"
 #include "world/intersection.h"
+#include "world/traffic.h"
 
 namespace turnlab::sim {
 
 /// The intersection of a scenario, swept with its ego's footprint.
 world::Intersection MakeIntersection(const Scenario& scenario);
+
+/// The oncoming traffic of a run at t = 0 on `intersection` (which must outlive it), drawn from
+/// the scenario's seed: the same vehicles for every planner and for the SUMO peer
+/// (peer/sumo_export.h).
+world::Traffic MakeTraffic(const Scenario& scenario, const world::Intersection& intersection);
 
 /// Makes the planner of a run, given the run's intersection.
 using PlannerFactory = std::function<std::unique_ptr<planner::Planner>(const world::Intersection&)>;
