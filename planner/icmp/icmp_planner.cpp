@@ -338,6 +338,10 @@ struct IcmpPlanner::Impl {
       const GaussianMixture cond = c.Condition(in);
       ds.push_back(GmmMean(cond)[0]);
       for (const double p : quantile_levels) ds.push_back(GmmQuantile(cond, p));
+      // and the lane's nominal crossing, a point of the turn itself: the GMM's points may all
+      // lie where the path from the ego must hook (a lane-0 point 4 m early from far up the
+      // approach: kappa 0 to 0.22 within 2 m, crawled through at 1 m/s)
+      ds.push_back(d_nom);
     }
     if (has_last_pc && last_coop == v.id) ds.push_back(lane.StationOf(last_pc) - v.s);
     for (double& d : ds) d = Bound(d, lo, hi);

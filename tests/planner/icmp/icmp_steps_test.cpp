@@ -116,5 +116,18 @@ TEST(IcmpSteps, FromTheHoldPointALaneZeroPointIsReachableAlongTheTurnsTangent) {
   EXPECT_EQ(with_turn.decision, PlanDecision::kGo);
 }
 
+TEST(IcmpSteps, WithTheGmmsTheLanesNominalCrossingIsAlwaysAConflictPoint) {
+  Scene s;
+  s.options.conflict_model = ConflictModel::kGmm;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, DefaultConflictModels());
+  // 30 m up the approach at 8 m/s, one vehicle 6 s from lane 0
+  const PlanResult r = planner.Plan(Approach(s, 30.0, 8.0, {{0, 6.0}}));
+  ASSERT_FALSE(r.candidates.empty());
+  const Vec2 nominal = s.x.oncoming_lanes()[0].conflict_point;
+  bool found = false;
+  for (const Vec2& p : r.candidates[0].conflict_points) found |= Distance(p, nominal) < 1e-6;
+  EXPECT_TRUE(found) << r.candidates[0].conflict_points.size() << " points";
+}
+
 }  // namespace
 }  // namespace turnlab::planner
