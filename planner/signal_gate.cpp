@@ -41,15 +41,18 @@ PlanResult SignalGate::Plan(const PlanningSnapshot& snapshot) {
     stop_ = false;  // past its line: it clears
   }
 
-  // the oncoming vehicles that will stop at their line are no threat
-  PlanningSnapshot view = snapshot;
-  if (state.phase != world::SignalPhase::kGreen) {
+  // the oncoming vehicles that will stop at their line are no threat (none on green)
+  PlanResult result;
+  if (state.phase == world::SignalPhase::kGreen) {
+    result = inner_->Plan(snapshot);
+  } else {
+    PlanningSnapshot view = snapshot;
     const auto& lanes = intersection_.oncoming_lanes();
     std::erase_if(view.vehicles, [&](const OncomingObservation& o) {
       return WillStopAtSignal(o, lanes[o.lane], state, options_.oncoming_stop_decel_mps2);
     });
+    result = inner_->Plan(view);
   }
-  PlanResult result = inner_->Plan(view);
   if (!(before_line && stop_)) return result;
 
   // the stop at the stop line replaces the wrapped planner's plan

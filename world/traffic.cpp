@@ -181,8 +181,7 @@ void Traffic::WarmUp(double from, double dt) {
   accel_scratch_.assign(vehicles_.size(), 0.0);
 }
 
-void Traffic::AnswerSignal(OncomingVehicle& v, double t) const {
-  const SignalState state = signal_.StateAt(t);
+void Traffic::AnswerSignal(OncomingVehicle& v, const SignalState& state) const {
   if (state.phase == SignalPhase::kGreen) {
     v.signal_intent = SignalIntent::kNone;
     return;
@@ -364,9 +363,10 @@ void Traffic::Step(double t, double dt, const EgoHistory& history, const EgoNow&
     }
   }
   // decisions and accelerations from the state at t (every vehicle sees the same instant)
+  const SignalState lights = signal_.StateAt(t);  // one instant for every driver
   for (auto& v : vehicles_) {
     if (v.active && !history.empty()) Decide(v, t, history);
-    if (v.active && signal_.enabled) AnswerSignal(v, t);
+    if (v.active && signal_.enabled) AnswerSignal(v, lights);
   }
   for (std::size_t l = 0; l < lane_order_.size(); ++l) {
     const OncomingVehicle* leader = nullptr;

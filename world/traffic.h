@@ -183,8 +183,8 @@ class Traffic {
 
  private:
   void Decide(OncomingVehicle& v, double t, const EgoHistory& history) const;
-  // The driver's answer to the signal at t (the yellow decision taken once, then kept).
-  void AnswerSignal(OncomingVehicle& v, double t) const;
+  // The driver's answer to the signal's `state` (the yellow decision taken once, then kept).
+  void AnswerSignal(OncomingVehicle& v, const SignalState& state) const;
   // The start-up delay of a standing driver: holds `accel` at 0 until start_at.
   double StartUp(OncomingVehicle& v, double t, double accel) const;
   // Runs the road alone from `from` [s] to 0 and drops the vehicles that left it.

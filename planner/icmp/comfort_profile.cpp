@@ -113,6 +113,7 @@ SpeedPlanResult PlanComfortProfile(double v0, double a0, double length,
     return true;
   };
   constexpr int kGrid = 8;  // jerk levels from +j_up down to -j_down
+  const double piece3 = std::pow(kPiece, 3);
   double s = 0.0, v = v0, a = std::clamp(a0, lim.a_min, lim.a_max);
   while (s < length && res.plan.duration() < kMaxDuration) {
     bool safe = false;
@@ -122,7 +123,7 @@ SpeedPlanResult PlanComfortProfile(double v0, double a0, double length,
       jg = std::clamp(jg, (lim.a_min - a) / kPiece, (a_hi - a) / kPiece);  // stay within a
       const double v1 = v + a * kPiece + 0.5 * jg * kPiece * kPiece;
       if (v1 < 0.0) continue;
-      const double s1 = s + v * kPiece + 0.5 * a * kPiece * kPiece + jg * std::pow(kPiece, 3) / 6;
+      const double s1 = s + v * kPiece + 0.5 * a * kPiece * kPiece + jg * piece3 / 6;
       if (can_brake(s1, v1, a + jg * kPiece)) j = jg, safe = true;
     }
     // nothing comfortable is safe: the hardest brake the bounds allow

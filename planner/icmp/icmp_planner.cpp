@@ -1044,10 +1044,7 @@ struct IcmpPlanner::Impl {
       stop = PlanComfortableStop(v0, Bound(a0, lim.a_min, lim.a_max), to_zone, curv, lim);
     }
     if (stop.status != SpeedStatus::kOk) {  // brake as hard as the car may
-      SpeedLimits hard = lim;
-      hard.a_min = -vehicle.max_decel_mps2;
-      hard.jerk_min = -20.0;
-      hard.jerk_max = 20.0;
+      const SpeedLimits hard = HardBrakeLimits();
       stop = PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), std::max(dist, to_zone),
                                  curv, hard);
       if (stop.status != SpeedStatus::kOk && opt.clearing == Clearing::kChecked &&
@@ -1135,20 +1132,33 @@ struct IcmpPlanner::Impl {
     if (!threatened || !std::isfinite(next_in)) return std::nullopt;
     const double dist = std::max(next_in - kGap - s0, 0.05);
     const CurvatureTable curv = CurvatureTable::FromPath(path, s0, s0 + dist + 1.0);
-    SpeedLimits lim = opt.speed.limits;
     const double v0 = std::max(c.snap.ego.speed, 0.0);
-    SpeedPlanResult stop =
-        PlanComfortableStop(v0, Bound(c.a0, lim.a_min, lim.a_max), dist, curv, lim);
-    if (stop.status != SpeedStatus::kOk) {
-      lim.a_min = -vehicle.max_decel_mps2;
-      lim.jerk_min = -20.0;
-      lim.jerk_max = 20.0;
+    SpeedPlanResult stop;
+    for (const SpeedLimits& lim : {opt.speed.limits, HardBrakeLimits()}) {
       stop = PlanComfortableStop(v0, Bound(c.a0, lim.a_min, lim.a_max), dist, curv, lim);
+      if (stop.status == SpeedStatus::kOk) break;
     }
     if (stop.status != SpeedStatus::kOk) {
       return v0 < 0.1 ? std::optional<Trajectory>(Stand(c.snap.t, path, s0)) : std::nullopt;
     }
     return Rebased(stop.plan, path, s0, c.snap.t);
+  }
+
+  // The speed limits of a stop as hard as the car may brake (the car's deceleration, jerk
+  // bounds wide open).
+  SpeedLimits HardBrakeLimits() const {
+    SpeedLimits hard = opt.speed.limits;
+    hard.a_min = -vehicle.max_decel_mps2;
+    hard.jerk_min = -20.0;
+    hard.jerk_max = 20.0;
+    return hard;
+  }
+
+  // A yield: no GO to keep, nor its cooperating vehicle or P_c.
+  void ForgetGo() {
+    last_go = false;
+    last_coop = 0;
+    has_last_pc = false;
   }
 
   // Standing at station s of `path` for 3 s from t.
@@ -1403,9 +1413,7 @@ struct IcmpPlanner::Impl {
         r.decision = PlanDecision::kYield;
         r.trajectory = std::move(*hold);
         r.message = "inside a conflict zone: hold before the next lane";
-        last_go = false;
-        last_coop = 0;
-        has_last_pc = false;
+        ForgetGo();
         return;
       }
     }
@@ -1421,9 +1429,7 @@ struct IcmpPlanner::Impl {
     r.trajectory = std::move(stop.trajectory);
     for (const int i : c.tried) r.predicted_preempt.push_back(c.snap.vehicles[i].id);
     r.message = stop.feasible ? "yield: no feasible candidate" : "yield: emergency stop";
-    last_go = false;
-    last_coop = 0;
-    has_last_pc = false;
+    ForgetGo();
   }
 };
 
