@@ -37,55 +37,61 @@ double TrafficPrediction::TimeAtStation(int i, double s) const {
   return std::numeric_limits<double>::infinity();
 }
 
-TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot, const world::IdmParams& idm,
-                                 int yielding_id, double yield_accel, double yield_until,
-                                 double horizon, double dt) {
-  TrafficPrediction pred;
-  pred.t0 = snapshot.t;
-  pred.dt = dt;
-  const int n = static_cast<int>(std::ceil(horizon / dt)) + 1;
-  const std::size_t m = snapshot.vehicles.size();
-  pred.vehicles.resize(m);
-  // order per lane, front first
-  std::vector<int> order(m);
+namespace {
+
+// The vehicles by lane, front first: the order in which the prediction steps them.
+std::vector<int> LaneOrder(const PlanningSnapshot& snapshot) {
+  std::vector<int> order(snapshot.vehicles.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     const auto& va = snapshot.vehicles[a];
     const auto& vb = snapshot.vehicles[b];
     return va.lane != vb.lane ? va.lane < vb.lane : va.s > vb.s;
   });
-  std::vector<double> s(m), v(m);
-  for (std::size_t i = 0; i < m; ++i) {
-    const auto& o = snapshot.vehicles[i];
-    pred.vehicles[i] = {o.id, o.lane, o.box, {}, {}};
+  return order;
+}
+
+// Predicts the vehicles order[begin..end) into `pred` (their samples empty, pred.t0 and pred.dt
+// set) over n samples, each by the IDM behind its leader; the leader of order[begin], when it
+// shares its lane, is read from `pred`, already predicted.
+void PredictRange(const PlanningSnapshot& snapshot, const world::IdmParams& idm,
+                  const std::vector<int>& order, std::size_t begin, std::size_t end,
+                  int yielding_id, double yield_accel, double yield_until, int n,
+                  TrafficPrediction& pred) {
+  const auto& vs = snapshot.vehicles;
+  std::vector<double> s(vs.size()), v(vs.size()), a(vs.size());
+  for (std::size_t r = begin; r < end; ++r) {
+    const int i = order[r];
     pred.vehicles[i].s.reserve(n);
     pred.vehicles[i].v.reserve(n);
-    s[i] = o.s;
-    v[i] = std::max(o.state.speed, 0.0);
+    s[i] = vs[i].s;
+    v[i] = std::max(vs[i].state.speed, 0.0);
   }
-  std::vector<double> a(m);
   for (int k = 0; k < n; ++k) {
-    for (std::size_t i = 0; i < m; ++i) {
-      pred.vehicles[i].s.push_back(s[i]);
-      pred.vehicles[i].v.push_back(v[i]);
+    for (std::size_t r = begin; r < end; ++r) {
+      pred.vehicles[order[r]].s.push_back(s[order[r]]);
+      pred.vehicles[order[r]].v.push_back(v[order[r]]);
     }
-    const double t = snapshot.t + k * dt;
-    for (std::size_t r = 0; r < m; ++r) {
+    const double t = snapshot.t + k * pred.dt;
+    for (std::size_t r = begin; r < end; ++r) {
       const int i = order[r];
-      const bool has_leader =
-          r > 0 && snapshot.vehicles[order[r - 1]].lane == snapshot.vehicles[i].lane;
-      const int leader = has_leader ? order[r - 1] : -1;
+      const int leader = r > 0 && vs[order[r - 1]].lane == vs[i].lane ? order[r - 1] : -1;
       const double v0 = std::max(idm.desired_speed_mps, v[i]);
-      a[i] = leader >= 0 ? world::IdmAcceleration(
-                               v[i], v0, s[leader] - snapshot.vehicles[leader].box.length - s[i],
-                               v[leader], idm)
-                         : world::IdmAcceleration(v[i], v0, world::kNoLeader, 0.0, idm);
-      if (snapshot.vehicles[i].id == yielding_id && t < yield_until) a[i] = yield_accel;
+      if (leader >= 0) {
+        const bool ahead = r == begin;  // the leader was predicted before
+        const double s_l = ahead ? pred.vehicles[leader].s[k] : s[leader];
+        const double v_l = ahead ? pred.vehicles[leader].v[k] : v[leader];
+        a[i] = world::IdmAcceleration(v[i], v0, s_l - vs[leader].box.length - s[i], v_l, idm);
+      } else {
+        a[i] = world::IdmAcceleration(v[i], v0, world::kNoLeader, 0.0, idm);
+      }
+      if (vs[i].id == yielding_id && t < yield_until) a[i] = yield_accel;
     }
-    for (std::size_t i = 0; i < m; ++i) {
-      const double vn = v[i] + a[i] * dt;
+    for (std::size_t r = begin; r < end; ++r) {
+      const int i = order[r];
+      const double vn = v[i] + a[i] * pred.dt;
       if (vn >= 0.0) {
-        s[i] += (v[i] + vn) / 2.0 * dt;
+        s[i] += (v[i] + vn) / 2.0 * pred.dt;
         v[i] = vn;
       } else {
         s[i] += v[i] * v[i] / (-2.0 * a[i]);
@@ -93,6 +99,45 @@ TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot, const world::
       }
     }
   }
+}
+
+}  // namespace
+
+TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot, const world::IdmParams& idm,
+                                 int yielding_id, double yield_accel, double yield_until,
+                                 double horizon, double dt) {
+  TrafficPrediction pred;
+  pred.t0 = snapshot.t;
+  pred.dt = dt;
+  const int n = static_cast<int>(std::ceil(horizon / dt)) + 1;
+  pred.vehicles.resize(snapshot.vehicles.size());
+  for (std::size_t i = 0; i < snapshot.vehicles.size(); ++i) {
+    const auto& o = snapshot.vehicles[i];
+    pred.vehicles[i] = {o.id, o.lane, o.box, {}, {}};
+  }
+  const std::vector<int> order = LaneOrder(snapshot);
+  PredictRange(snapshot, idm, order, 0, order.size(), yielding_id, yield_accel, yield_until, n,
+               pred);
+  return pred;
+}
+
+TrafficPrediction WithYielding(const TrafficPrediction& base, const PlanningSnapshot& snapshot,
+                               const world::IdmParams& idm, int yielding_id, double yield_accel,
+                               double yield_until) {
+  TrafficPrediction pred = base;
+  const std::vector<int> order = LaneOrder(snapshot);
+  const auto& vs = snapshot.vehicles;
+  std::size_t begin = 0;
+  while (begin < order.size() && vs[order[begin]].id != yielding_id) ++begin;
+  if (begin == order.size()) return pred;  // not in the snapshot: no one yields
+  std::size_t end = begin + 1;
+  while (end < order.size() && vs[order[end]].lane == vs[order[begin]].lane) ++end;
+  for (std::size_t r = begin; r < end; ++r) {
+    pred.vehicles[order[r]].s.clear();
+    pred.vehicles[order[r]].v.clear();
+  }
+  PredictRange(snapshot, idm, order, begin, end, yielding_id, yield_accel, yield_until,
+               base.steps(), pred);
   return pred;
 }
 

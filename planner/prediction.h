@@ -42,4 +42,13 @@ TrafficPrediction PredictTraffic(const PlanningSnapshot& snapshot, const world::
                                  int yielding_id, double yield_accel, double yield_until,
                                  double horizon, double dt = 0.1);
 
+/// PredictTraffic(snapshot, idm, yielding_id, ...) over `base`'s horizon and dt, from `base`, the
+/// prediction of the same snapshot with no yielding vehicle: only the yielding vehicle and those
+/// behind it in its lane are predicted again (a vehicle follows only its leader), so a planning
+/// cycle predicts its traffic once and each cooperation candidate costs one lane. The numbers are
+/// PredictTraffic's, bit for bit.
+TrafficPrediction WithYielding(const TrafficPrediction& base, const PlanningSnapshot& snapshot,
+                               const world::IdmParams& idm, int yielding_id, double yield_accel,
+                               double yield_until);
+
 }  // namespace turnlab::planner

@@ -633,7 +633,10 @@ RunRecord MakeRunRecord(const StudyRun& run, const RunLog& log) {
     for (std::size_t k = vi; k < log.vehicles.size() && log.vehicles[k].t < p.t + 1e-6; ++k) {
       ++vehicles;
     }
-    r.cycles.emplace_back(vehicles, p.result.solve_time_ms);
+    const int candidates = static_cast<int>(
+        std::count_if(p.result.candidates.begin(), p.result.candidates.end(),
+                      [](const planner::CandidateRecord& c) { return c.vehicle_id != 0; }));
+    r.cycles.push_back({vehicles, p.result.solve_time_ms, candidates});
   }
   return r;
 }
@@ -660,7 +663,7 @@ std::string RecordJson(const RunRecord& record) {
   for (const auto& [t, v] : record.jerk) jerk.push_back({t, v});
   j["jerk"] = jerk;
   Json cycles = Json::array();
-  for (const auto& [n, ms] : record.cycles) cycles.push_back({n, ms});
+  for (const CycleRecord& c : record.cycles) cycles.push_back({c.vehicles, c.ms, c.candidates});
   j["cycles"] = cycles;
   return j.dump() + "\n";
 }
@@ -674,8 +677,11 @@ RunRecord ParseRecordJson(std::string_view text, const std::string& source) {
     for (const auto& [k, v] : j.at("timing").items()) r.timing.emplace_back(k, v.get<double>());
     for (const auto& p : j.at("jerk"))
       r.jerk.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
-    for (const auto& p : j.at("cycles"))
-      r.cycles.emplace_back(p.at(0).get<int>(), p.at(1).get<double>());
+    for (const auto& p : j.at("cycles")) {
+      // records written before the candidates were counted hold (vehicles, ms)
+      r.cycles.push_back(
+          {p.at(0).get<int>(), p.at(1).get<double>(), p.size() > 2 ? p.at(2).get<int>() : 0});
+    }
   } catch (const Json::exception& e) {
     throw std::runtime_error(source + ": not a run record of a study (" + e.what() + ")");
   }
@@ -744,13 +750,14 @@ std::string SamplesCsv(std::vector<RunRecord> records) {
 
 std::string CyclesCsv(std::vector<RunRecord> records) {
   SortById(records);
-  std::string out = "run_id,planner,flow_group,vehicles,ms\n";
+  std::string out = "run_id,planner,flow_group,vehicles,ms,candidates\n";
   for (const auto& r : records) {
     const std::string* planner = Column(r, "planner");
     const std::string* group = Column(r, "flow_group");
     const std::string head = r.id + "," + (planner ? *planner : "") + "," + (group ? *group : "");
-    for (const auto& [n, ms] : r.cycles) {
-      out += head + "," + std::to_string(n) + "," + ResultValue(ms) + "\n";
+    for (const CycleRecord& c : r.cycles) {
+      out += head + "," + std::to_string(c.vehicles) + "," + ResultValue(c.ms) + "," +
+             std::to_string(c.candidates) + "\n";
     }
   }
   return out;

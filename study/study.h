@@ -108,6 +108,14 @@ std::vector<StudyRun> ShardOf(std::vector<StudyRun> runs, int shard, int count);
 /// Flow group of the paper (§5.3): "low" up to 800 veh/h, "medium" up to 1200, "high" above.
 std::string_view FlowGroup(double flow_rate_vph);
 
+/// One planning cycle of a run, for cycles.csv (Fig. 16).
+struct CycleRecord {
+  int vehicles = 0;    // oncoming vehicles in the cycle's snapshot
+  double ms = 0.0;     // the planner's wall time
+  int candidates = 0;  // cooperation candidates the cycle tried (the ICMP's; 0 for the others)
+  bool operator==(const CycleRecord&) const = default;
+};
+
 /// The record of one finished run, as stored in runs/RUN_ID.json: the results.csv row, the
 /// wall times, and the samples the figures need.
 struct RunRecord {
@@ -115,7 +123,7 @@ struct RunRecord {
   std::vector<std::pair<std::string, std::string>> row;  // results.csv, in column order
   std::vector<std::pair<std::string, double>> timing;    // timing.csv (wall time, ms)
   std::vector<std::pair<double, double>> jerk;           // (t [s], jerk [m/s^3]) at 10 Hz
-  std::vector<std::pair<int, double>> cycles;            // (oncoming vehicles, ms) per cycle
+  std::vector<CycleRecord> cycles;                       // per planning cycle
 };
 
 /// The record of `run` from its log: identification, status, every metric of the run.

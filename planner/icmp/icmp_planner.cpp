@@ -442,6 +442,7 @@ struct IcmpPlanner::Impl {
     bool mismatch = false;               // rolling safety (step 11)
     std::vector<int> candidates;         // the leading max_candidates uncommitted vehicles
     std::vector<int> tried;              // candidates before the chosen one (predicted preempt)
+    TrafficPrediction traffic;           // every vehicle by the IDM, no one yielding (step 7)
     Attempt chosen;
     int chosen_index = -1;  // into snap.vehicles; -1: no cooperating vehicle
     PlanResult result;
@@ -469,8 +470,7 @@ struct IcmpPlanner::Impl {
     const int j_id = f.j >= 0 ? c.snap.vehicles[f.j].id : 0;
     CandidateWork w{f, [&] {
                       const Timed t(c, Step::kPredict);
-                      return PredictTraffic(c.snap, opt.prediction_idm, j_id, opt.threshold_h_mps2,
-                                            kInf, opt.t_max_s + 5.0);
+                      return j_id == 0 ? c.traffic : YieldingPrediction(c, j_id);
                     }()};
     Attempt out;
     {
@@ -536,6 +536,12 @@ struct IcmpPlanner::Impl {
     const Vec2 h = Heading(c.snap.ego.yaw);
     std::erase_if(w.pcs,
                   [&](const Vec2& p) { return Dot(p - c.snap.ego.position, h) < opt.min_lead_m; });
+  }
+
+  // Step 7's prediction with vehicle `id` slowing at H: the cycle's traffic with its lane
+  // predicted again from it backwards.
+  TrafficPrediction YieldingPrediction(const Cycle& c, int id) const {
+    return WithYielding(c.traffic, c.snap, opt.prediction_idm, id, opt.threshold_h_mps2, kInf);
   }
 
   // T_p of j at conflict point `pc` with the planning margin (eqs. 4-5).
@@ -1110,8 +1116,7 @@ struct IcmpPlanner::Impl {
     const Path& path = along.path;
     const double s0 = path.Project(c.snap.ego.position).s;
     const std::vector<LaneCrossing> lanes = Sweep(path, 0.0);
-    const TrafficPrediction pred = PredictTraffic(c.snap, opt.prediction_idm, 0,
-                                                  opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
+    const TrafficPrediction& pred = c.traffic;
     double next_in = kInf;
     bool threatened = false;
     constexpr double kGap = 0.3;  // [m] the footprint waits this far short of the lane's zone
@@ -1184,6 +1189,10 @@ struct IcmpPlanner::Impl {
     Run(c, Step::kVehicles, [&] { SelectVehicles(c); });
     Run(c, Step::kRollingSafety, [&] { RollingSafety(c); });
     Run(c, Step::kSelectCandidates, [&] { SelectCandidates(c); });
+    Run(c, Step::kPredict, [&] {
+      c.traffic = PredictTraffic(c.snap, opt.prediction_idm, 0, opt.threshold_h_mps2, kInf,
+                                 opt.t_max_s + 5.0);
+    });
     TryCandidates(c);
     Run(c, Step::kKeepPrevious, [&] { KeepPreviousPlan(c); });
     Run(c, Step::kDecide, [&] { Decide(c); });
@@ -1339,8 +1348,7 @@ struct IcmpPlanner::Impl {
     }
     if (j < 0) return;
     CandidateFrame f = FrameOf(c, j);
-    const TrafficPrediction pred = PredictTraffic(c.snap, opt.prediction_idm, last_coop,
-                                                  opt.threshold_h_mps2, kInf, opt.t_max_s + 5.0);
+    const TrafficPrediction pred = YieldingPrediction(c, last_coop);
     Trajectory rest = last_plan;
     std::erase_if(rest.points, [&](const TrajectoryPoint& p) { return p.t < c.snap.t - 1e-9; });
     const auto crossings = Sweep(rest.path, rest.points.empty() ? 0.0 : rest.points[0].s);

@@ -46,5 +46,35 @@ TEST(Prediction, FollowerOfAYieldingLeaderBrakesOtherLanesDoNot) {
   EXPECT_EQ(y1.vehicles[2].s, free.vehicles[2].s);
 }
 
+// A cycle predicts its traffic once and each candidate's lane again from it: the same numbers as
+// predicting everything with that candidate yielding, for the front, the middle and the back of
+// a platoon, a lone vehicle, and an id not in the snapshot.
+TEST(Prediction, WithYieldingGivesPredictTrafficsNumbersBitForBit) {
+  PlanningSnapshot s = TwoLanes();
+  OncomingObservation back;  // a third of lane 0's platoon, listed before the others
+  back.id = 7;
+  back.lane = 0;
+  back.s = 8.0;
+  back.state.speed = 14.0;
+  s.vehicles.insert(s.vehicles.begin(), back);
+  const world::IdmParams idm;
+  const TrafficPrediction base = PredictTraffic(s, idm, 0, -0.15, 1e9, 12.0);
+  for (const int id : {1, 2, 7, 3, 42}) {
+    SCOPED_TRACE(id);
+    const TrafficPrediction whole = PredictTraffic(s, idm, id, -0.15, 1e9, 12.0);
+    const TrafficPrediction lane = WithYielding(base, s, idm, id, -0.15, 1e9);
+    ASSERT_EQ(lane.vehicles.size(), whole.vehicles.size());
+    EXPECT_EQ(lane.t0, whole.t0);
+    for (std::size_t i = 0; i < whole.vehicles.size(); ++i) {
+      EXPECT_EQ(lane.vehicles[i].id, whole.vehicles[i].id);
+      EXPECT_EQ(lane.vehicles[i].s, whole.vehicles[i].s);  // exact: vectors of doubles
+      EXPECT_EQ(lane.vehicles[i].v, whole.vehicles[i].v);
+    }
+  }
+  // the yield is there: vehicle 2 (index 2) braking at 2 m/s^2 falls behind the base
+  const TrafficPrediction y2 = WithYielding(base, s, idm, 2, -2.0, 1e9);
+  EXPECT_LT(y2.vehicles[2].s.back(), base.vehicles[2].s.back());
+}
+
 }  // namespace
 }  // namespace turnlab::planner

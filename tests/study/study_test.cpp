@@ -181,7 +181,7 @@ TEST(StudyRecords, RecordJsonRoundTripsAndTablesSortById) {
   a.row = {{"run_id", a.id}, {"planner", "icmp"}, {"flow_group", "low"}, {"pet_s", "2.5"}};
   a.timing = {{"planner_median_ms", 0.8}};
   a.jerk = {{0.0, 0.25}, {0.1, -0.5}};
-  a.cycles = {{3, 0.7}};
+  a.cycles = {{3, 0.7, 2}};
   const RunRecord b = ParseRecordJson(RecordJson(a), "x.json");
   EXPECT_EQ(b.id, a.id);
   EXPECT_EQ(b.row, a.row);
