@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -50,6 +51,7 @@ struct StudyFlags {
   std::string out;
   int jobs = 0;  // 0: one per core
   std::string shard;
+  std::vector<std::string> only;  // run or scenario ids: run only these
   bool keep_logs = false;
   bool figures = true;
   std::string planner_lib;  // the planner "plugin" of the study's planners (docs/plugins.md)
@@ -443,10 +445,36 @@ std::string SlurmShard() {
   return shard;
 }
 
+// `--only ID,...`: the runs whose run id (CELL-KKK-PLANNER) or scenario id (CELL-KKK, every
+// planner of it) is listed; an id that names no run of the study (or shard) is bad input.
+std::vector<study::StudyRun> OnlyRuns(std::vector<study::StudyRun> runs,
+                                      const std::vector<std::string>& ids) {
+  const std::set<std::string> wanted(ids.begin(), ids.end());
+  std::set<std::string> found;
+  std::vector<study::StudyRun> kept;
+  for (auto& r : runs) {
+    const std::string scenario = r.id.substr(0, r.id.size() - r.planner.size() - 1);
+    for (const std::string& id : {r.id, scenario}) {
+      if (wanted.count(id) > 0) found.insert(id);
+    }
+    if (wanted.count(r.id) > 0 || wanted.count(scenario) > 0) kept.push_back(std::move(r));
+  }
+  for (const std::string& id : wanted) {
+    if (found.count(id) == 0) {
+      throw BadInput("--only " + id +
+                     ": no run or scenario of the study has this id (run ids "
+                     "are CELL-KKK-PLANNER, scenario ids CELL-KKK, as in "
+                     "results.csv)");
+    }
+  }
+  return kept;
+}
+
 // `--dask ADDRESS`: the study runs on that Dask cluster through the Python module
 // (python/turnlab/study.py), which this binary's build or install carries.
 int RunStudyOnDask(const StudyFlags& f, const std::string& shard) {
   if (!f.planner_lib.empty()) throw BadInput("--planner-lib: not available with --dask");
+  if (!f.only.empty()) throw BadInput("--only: not available with --dask");
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   std::string pythonpath;
@@ -500,6 +528,7 @@ int RunStudy(const StudyFlags& f) {
     const auto [i, n] = ParseShard(shard);
     runs = study::ShardOf(std::move(runs), i, n);
   }
+  if (!f.only.empty()) runs = OnlyRuns(std::move(runs), f.only);
   const fs::path out = !f.out.empty() ? fs::path(f.out)
                        : f.track      ? fs::path("out") / "track" / spec.name
                                       : fs::path("out") / "studies" / spec.name;
@@ -595,6 +624,10 @@ void AddStudyLikeCommand(CLI::App& app, Action& action, bool track) {
   study->add_option("--jobs", flags->jobs, "Runs at a time (default: one per core)")
       ->check(CLI::Range(1, 256));
   study->add_option("--shard", flags->shard, "Run only slice I of N (1-based), e.g. 2/8");
+  study
+      ->add_option("--only", flags->only,
+                   "Run only these runs or scenarios (ids as in results.csv, comma-separated)")
+      ->delimiter(',');
   study->add_flag("--keep-logs", flags->keep_logs, "Write every run's logs into runs/<run id>/");
   study->add_option("--planner-lib", flags->planner_lib,
                     "Planner plug-in (docs/plugins.md), the study's planner plugin");

@@ -98,6 +98,36 @@ TEST_F(StudyCli, RerunSkipsFinishedRunsAndRedoesMissingOnes) {
   EXPECT_EQ(Slurp(dir_ / "r" / "results.csv"), Slurp(dir_ / "full" / "results.csv"));
 }
 
+// The lines of `text` that hold `needle`.
+std::vector<std::string> LinesWith(const std::string& text, const std::string& needle) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(needle) != std::string::npos) lines.push_back(line);
+  }
+  return lines;
+}
+
+// A finding of a large study run again alone, with its logs: the same rows as in the whole study.
+TEST_F(StudyCli, OnlyRunsTheListedRunsAndScenariosAsTheWholeStudyDoes) {
+  ASSERT_EQ(Cli(Study("all")).exit_code, 0);
+  const Result r = Cli(Study("only", "--only medium-001,low-000-gap --keep-logs"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string all = Slurp(dir_ / "all" / "results.csv");
+  const std::string only = Slurp(dir_ / "only" / "results.csv");
+  EXPECT_EQ(std::count(only.begin(), only.end(), '\n'), 4) << only;  // header and 3 runs
+  for (const char* id : {"medium-001-gap,", "medium-001-icmp,", "low-000-gap,"}) {
+    EXPECT_EQ(LinesWith(only, id), LinesWith(all, id)) << id;
+    EXPECT_EQ(LinesWith(only, id).size(), 1u) << id;
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "only" / "runs" / "medium-001-icmp" / "scenario.yaml"));
+
+  const Result bad = Cli(Study("bad", "--only low-000,medium-007"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--only medium-007: no run or scenario"), std::string::npos)
+      << bad.output;
+}
+
 // The record files of the study folder `dir`, by name.
 std::vector<fs::path> Records(const fs::path& dir) {
   std::vector<fs::path> files;
