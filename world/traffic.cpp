@@ -9,6 +9,9 @@
 namespace turnlab::world {
 namespace {
 
+// [m/s] below this the ego counts as standing in a lane (a driver stops before the zone for it)
+constexpr double kStandingEgoMps = 1.0;
+
 double ClampedNormal(RandomStream& rng, double mean, double sd, double lo, double hi) {
   return std::clamp(rng.Normal(mean, sd), lo, hi);
 }
@@ -321,6 +324,12 @@ Traffic::Acceleration Traffic::Accelerate(const OncomingVehicle& v, const Oncomi
         s_lo - v.s < 60.0) {
       const double lead_speed = std::max(0.0, Dot(ego.velocity, lane.direction));
       a = std::min(a, IdmAcceleration(v.speed, v.desired_speed, s_lo - v.s, lead_speed, idm));
+      // a car (nearly) standing in the lane: still short of the conflict zone, the driver stops
+      // before the zone rather than behind the car's nearest corner, for the turning car sweeps
+      // through the zone to leave the lane (a car moving through it is followed as above)
+      if (v.s < lane.zone_in_s && Norm(ego.velocity) < kStandingEgoMps) {
+        a = std::min(a, IdmAcceleration(v.speed, v.desired_speed, lane.zone_in_s - v.s, 0.0, idm));
+      }
       braking_for_ego = true;
     }
   }

@@ -1055,20 +1055,12 @@ struct IcmpPlanner::Impl {
                                  curv, hard);
       if (stop.status != SpeedStatus::kOk && opt.clearing == Clearing::kChecked &&
           snap.ego.speed >= 0.1) {  // (a car that practically stands stands, below)
-        // not within the zone's edge either: the shortest smooth stop at 3/4 of the car's
-        // deceleration (a quintic from v_0 to rest peaks at 1.875 v_0 / T over 0.5 v_0 T, so it
-        // needs 0.9375 v_0^2 / a); it may end in the first lane, which beats crossing it
-        // unchecked. The emergency stays reported (StopPlan::feasible false).
-        const double d_min =
-            0.9375 * v0 * v0 / (0.75 * vehicle.max_decel_mps2) + 0.05 + std::max(a0, 0.0) * 0.2;
-        for (const double f : {1.0, 1.5, 2.0, 3.0}) {
-          const double d = std::max({dist, to_zone, f * d_min});
-          const SpeedPlanResult shortest =
-              PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), d,
-                                  CurvatureTable::FromPath(path, s_ego, s_ego + d + 1.0), hard);
-          if (shortest.status == SpeedStatus::kOk) {
-            return {Rebased(shortest.plan, path, s_ego, snap.t), false};
-          }
+        // not within the zone's edge either: the shortest smooth stop; it may end in the first
+        // lane, which beats crossing it unchecked. The emergency stays reported
+        // (StopPlan::feasible false).
+        if (std::optional<SpeedPlan> shortest =
+                ShortestStop(v0, a0, std::max(dist, to_zone), path, s_ego)) {
+          return {Rebased(*shortest, path, s_ego, snap.t), false};
         }
       }
     }
@@ -1121,8 +1113,8 @@ struct IcmpPlanner::Impl {
     bool threatened = false;
     constexpr double kGap = 0.3;  // [m] the footprint waits this far short of the lane's zone
     for (std::size_t l = 0; l < lanes.size(); ++l) {
-      // lanes not yet entered (a footprint waiting at a zone's edge has not entered it)
-      if (!lanes[l].crosses || c.cleared[l] || s0 > lanes[l].ego_in - kGap + 0.1) continue;
+      // lanes whose zone the footprint has not reached (one waiting at a zone's edge has not)
+      if (!lanes[l].crosses || c.cleared[l] || s0 >= lanes[l].ego_in) continue;
       next_in = std::min(next_in, lanes[l].ego_in);
       const double t_in = along.TimeAtStation(lanes[l].ego_in);
       const double t_out = along.TimeAtStation(lanes[l].ego_out);
@@ -1143,10 +1135,35 @@ struct IcmpPlanner::Impl {
       stop = PlanComfortableStop(v0, Bound(c.a0, lim.a_min, lim.a_max), dist, curv, lim);
       if (stop.status == SpeedStatus::kOk) break;
     }
+    if (stop.status != SpeedStatus::kOk && v0 >= 0.1) {
+      // too close to stop short of the lane: the shortest smooth stop, which may end inside its
+      // zone's edge (PlanStop's), beats driving on into the lane ahead of the vehicle
+      if (std::optional<SpeedPlan> shortest = ShortestStop(v0, c.a0, dist, path, s0)) {
+        return Rebased(*shortest, path, s0, c.snap.t);
+      }
+    }
     if (stop.status != SpeedStatus::kOk) {
       return v0 < 0.1 ? std::optional<Trajectory>(Stand(c.snap.t, path, s0)) : std::nullopt;
     }
     return Rebased(stop.plan, path, s0, c.snap.t);
+  }
+
+  // The shortest smooth stop from (v0, a0) at station s0 of `path`, at least `at_least` long: at
+  // 3/4 of the car's deceleration (a quintic from v_0 to rest peaks at 1.875 v_0 / T over
+  // 0.5 v_0 T, so it needs 0.9375 v_0^2 / a), lengthened until the hard limits admit it.
+  std::optional<SpeedPlan> ShortestStop(double v0, double a0, double at_least, const Path& path,
+                                        double s0) const {
+    const SpeedLimits hard = HardBrakeLimits();
+    const double d_min =
+        0.9375 * v0 * v0 / (0.75 * vehicle.max_decel_mps2) + 0.05 + std::max(a0, 0.0) * 0.2;
+    for (const double f : {1.0, 1.5, 2.0, 3.0}) {
+      const double d = std::max(at_least, f * d_min);
+      SpeedPlanResult shortest =
+          PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), d,
+                              CurvatureTable::FromPath(path, s0, s0 + d + 1.0), hard);
+      if (shortest.status == SpeedStatus::kOk) return std::move(shortest.plan);
+    }
+    return std::nullopt;
   }
 
   // The speed limits of a stop as hard as the car may brake (the car's deceleration, jerk

@@ -192,6 +192,44 @@ TEST(DriverModel, YieldingVehicleSlowsJustEnoughAndLetsTheEgoPass) {
   EXPECT_LT(min_accel, -0.05);
 }
 
+// Soak finding (near_lane_heavy-705, docs/reliability.md): the ego waiting with its nose in lane
+// 0, a driver braking for it stopped 2 m behind its nearest corner, inside the conflict zone the
+// ego had to sweep through to leave the lane, and the ego drove into it. Short of the zone, a
+// driver stops before it.
+TEST(DriverModel, ADriverBrakingForTheEgoInItsLaneStopsBeforeTheConflictZone) {
+  const Intersection x = MakeIntersection();
+  const OncomingLane& lane = x.oncoming_lanes()[0];
+  TrafficParams p;
+  p.flow_rate_vph = 0.0;
+  p.driver.perception_error_sigma = 0.0;
+  ExplicitVehicle e;
+  e.distance_to_stop_line_m = 40.0;
+  e.speed_mps = 12.0;
+  e.desired_speed_mps = 12.0;
+  e.reaction_time_s = 0.5;
+  e.noncompliant = 1;  // it never yields: the ego in its lane is all that stops it
+  p.vehicles = {e};
+  Traffic traffic(x, p, RandomStream(3), 30.0);
+  // the ego stands 1.2 m past its entry into lane 0's zone: its nose in the vehicle's path
+  const double s_ego = lane.ego_in_s + 1.2;
+  const PathPoint at = x.nominal_path().At(s_ego);
+  EgoNow now;
+  now.footprint = Intersection::Footprint({at.position, at.heading}, {4.8, 1.85}, 1.0);
+  EgoHistory history;
+  const double dt = 0.01;
+  double max_s = -1e9;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * dt;
+    history.Push({t, at.position, at.heading, 0.0, 0.0, s_ego});
+    traffic.Step(t, dt, history, now);
+    max_s = std::max(max_s, traffic.vehicles().front().s);
+  }
+  const auto& v = traffic.vehicles().front();
+  EXPECT_TRUE(v.memory.braking_for_ego);
+  EXPECT_LT(v.speed, 0.05);
+  EXPECT_LE(max_s, lane.zone_in_s) << "front bumper station; zone entry " << lane.zone_in_s;
+}
+
 TEST(TimeToTravel, KnownValues) {
   EXPECT_DOUBLE_EQ(TimeToTravel(10.0, 5.0, 0.0, 15.0), 2.0);
   EXPECT_TRUE(std::isinf(TimeToTravel(10.0, 0.0, 0.0, 15.0)));

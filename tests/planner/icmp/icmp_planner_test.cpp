@@ -109,5 +109,23 @@ TEST(IcmpPlanner, InsideAZoneItHoldsBeforeTheNextLaneRatherThanCrossInFrontOfAVe
   EXPECT_NEAR(r.trajectory.points.back().speed, 0.0, 1e-6);
 }
 
+// Soak finding (middle_lane_heavy-2304, docs/reliability.md): a footprint 0.1 m short of lane 1's
+// zone counted as inside lane 1, so the hold was planned before lane 2 and the car drove on into
+// lane 1 ahead of the vehicle there. It stops at once, as short as it can.
+TEST(IcmpPlanner, AtTheNextLanesEdgeItStopsThereRatherThanDriveIntoIt) {
+  const HoldScene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  const double zone1 = s.x.oncoming_lanes()[1].ego_in_s;
+  PlanningSnapshot snap = testing::EgoOnNominalPath(s, 10.0, zone1 - 0.1, 0.6);
+  snap.ego.accel = 0.8;
+  snap.vehicles.push_back(testing::Arriving(s, snap.t, 8, 1, 1.2));
+  const PlanResult r = planner.Plan(snap);
+  EXPECT_EQ(r.decision, PlanDecision::kYield) << r.message;
+  ASSERT_FALSE(r.trajectory.empty());
+  // from 0.6 m/s the shortest smooth stop takes about 0.1 m: it may touch the zone's edge
+  for (const auto& q : r.trajectory.points) EXPECT_LT(q.s, zone1 + 0.15) << "t = " << q.t;
+  EXPECT_NEAR(r.trajectory.points.back().speed, 0.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace turnlab::planner
