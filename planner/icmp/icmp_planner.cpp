@@ -1112,9 +1112,13 @@ struct IcmpPlanner::Impl {
     double next_in = kInf;
     bool threatened = false;
     constexpr double kGap = 0.3;  // [m] the footprint waits this far short of the lane's zone
+    const Extent e = FootprintExtent(c.snap.ego.pose(), vehicle.box(), vehicle.rear_overhang_m);
+    const double w = x.params().lane_width_m;
     for (std::size_t l = 0; l < lanes.size(); ++l) {
-      // lanes whose zone the footprint has not reached (one waiting at a zone's edge has not)
-      if (!lanes[l].crosses || c.cleared[l] || s0 >= lanes[l].ego_in) continue;
+      // lanes the footprint is not yet kCommitDepthM into: one waiting at or a little past a
+      // lane's edge leaves its vehicles room to pass, and stays there if they come
+      const bool entered = e.x_lo < x.oncoming_lanes()[l].center_x + w / 2.0 - kCommitDepthM;
+      if (!lanes[l].crosses || c.cleared[l] || entered) continue;
       next_in = std::min(next_in, lanes[l].ego_in);
       const double t_in = along.TimeAtStation(lanes[l].ego_in);
       const double t_out = along.TimeAtStation(lanes[l].ego_out);

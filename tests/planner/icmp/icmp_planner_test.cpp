@@ -127,5 +127,20 @@ TEST(IcmpPlanner, AtTheNextLanesEdgeItStopsThereRatherThanDriveIntoIt) {
   EXPECT_NEAR(r.trajectory.points.back().speed, 0.0, 1e-6);
 }
 
+// Soak finding (far_lane_heavy-1871): standing with its nose a few centimetres into lane 1's zone,
+// the ego counted lane 1 as entered and went on into it ahead of the vehicle there. A vehicle in
+// the lane still passes a nose that deep; the ego stays where it is.
+TEST(IcmpPlanner, WithItsNoseAHairIntoTheNextLaneItStaysWhileAVehicleComes) {
+  const HoldScene s;
+  IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+  const double zone1 = s.x.oncoming_lanes()[1].ego_in_s;
+  PlanningSnapshot snap = testing::EgoOnNominalPath(s, 10.0, zone1 + 0.1, 0.0);
+  snap.vehicles.push_back(testing::Arriving(s, snap.t, 8, 1, 1.5));
+  const PlanResult r = planner.Plan(snap);
+  EXPECT_EQ(r.decision, PlanDecision::kYield) << r.message;
+  ASSERT_FALSE(r.trajectory.empty());
+  for (const auto& q : r.trajectory.points) EXPECT_LT(q.s, zone1 + 0.15) << "t = " << q.t;
+}
+
 }  // namespace
 }  // namespace turnlab::planner
