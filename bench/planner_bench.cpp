@@ -12,8 +12,11 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <ctime>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "planner/icmp/icmp_planner.h"
@@ -104,6 +107,66 @@ void BM_IcmpPlanningCycle(benchmark::State& state) {
   state.counters["vehicles_per_snapshot"] = static_cast<double>(vehicles) / cycles;
 }
 BENCHMARK(BM_IcmpPlanningCycle)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Dense traffic: the default scenario at 1600 veh/h, four seeds.
+const std::vector<Recorded>& DenseSnapshots() {
+  static const std::vector<Recorded> recorded = [] {
+    std::vector<Recorded> all;
+    for (const int seed : {1, 2, 3, 4}) {
+      Recorded r;
+      r.scenario = turnlab::sim::LoadScenarioFile(std::string(TURNLAB_SOURCE_DIR) +
+                                                  "/assets/scenarios/default.yaml");
+      r.scenario.planner.name = "icmp";
+      r.scenario.traffic.flow_rate_vph = 1600;
+      r.scenario.seed = seed;
+      turnlab::sim::RunScenario(r.scenario, [&](const turnlab::world::Intersection& x) {
+        return std::make_unique<RecordingPlanner>(turnlab::sim::MakePlanner("icmp", r.scenario, x),
+                                                  r.snapshots);
+      });
+      all.push_back(std::move(r));
+    }
+    return all;
+  }();
+  return recorded;
+}
+
+// Where the cycle's cost grows (issue: efficient cooperative crossings): the median CPU time per
+// number of cooperation candidates tried (c1_ms ... c5_ms), and, among the cycles that tried all
+// five, per oncoming vehicles in the snapshot (c5_v0_7_ms ... c5_v16_ms): with the candidates
+// chosen, more traffic should not cost more.
+void BM_IcmpCycleCostByTraffic(benchmark::State& state) {
+  const auto& recorded = DenseSnapshots();
+  std::map<std::string, std::vector<double>> by;
+  for (auto _ : state) {
+    for (const Recorded& r : recorded) {
+      const turnlab::world::Intersection x = turnlab::sim::MakeIntersection(r.scenario);
+      auto planner = turnlab::sim::MakePlanner("icmp", r.scenario, x);
+      for (const PlanningSnapshot& s : r.snapshots) {
+        const double t0 = ThreadCpuMs();
+        auto plan = planner->Plan(s);
+        const double ms = ThreadCpuMs() - t0;
+        benchmark::DoNotOptimize(plan.trajectory.points.data());
+        const auto tried = std::count_if(plan.candidates.begin(), plan.candidates.end(),
+                                         [](const auto& c) { return c.vehicle_id != 0; });
+        by["c" + std::to_string(tried) + "_ms"].push_back(ms);
+        if (tried == 5) {
+          const std::size_t n = s.vehicles.size();
+          by[n < 8    ? "c5_v0_7_ms"
+             : n < 12 ? "c5_v8_11_ms"
+             : n < 16 ? "c5_v12_15_ms"
+                      : "c5_v16_ms"]
+              .push_back(ms);
+        }
+      }
+    }
+  }
+  for (auto& [name, ms] : by) {
+    std::sort(ms.begin(), ms.end());
+    state.counters[name] = ms[ms.size() / 2];
+    state.counters["n_" + name.substr(0, name.size() - 3)] = static_cast<double>(ms.size());
+  }
+}
+BENCHMARK(BM_IcmpCycleCostByTraffic)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
