@@ -49,24 +49,25 @@ class RecordingPlanner final : public turnlab::planner::Planner {
   std::vector<PlanningSnapshot>& out_;
 };
 
+// The shipped scenario `file` run with the ICMP at `flow_rate_vph` (< 0: its own) and `seed`
+// (< 0: its own), and every snapshot the planner was handed.
+Recorded Record(const std::string& file, double flow_rate_vph = -1.0, int seed = -1) {
+  Recorded r;
+  r.scenario = turnlab::sim::LoadScenarioFile(std::string(TURNLAB_SOURCE_DIR) +
+                                              "/assets/scenarios/" + file + ".yaml");
+  r.scenario.planner.name = "icmp";
+  if (flow_rate_vph >= 0.0) r.scenario.traffic.flow_rate_vph = flow_rate_vph;
+  if (seed >= 0) r.scenario.seed = seed;
+  turnlab::sim::RunScenario(r.scenario, [&](const turnlab::world::Intersection& x) {
+    return std::make_unique<RecordingPlanner>(turnlab::sim::MakePlanner("icmp", r.scenario, x),
+                                              r.snapshots);
+  });
+  return r;
+}
+
 const std::vector<Recorded>& Snapshots() {
-  static const std::vector<Recorded> recorded = [] {
-    std::vector<Recorded> all;
-    for (const char* name : {"default", "low_flow", "dense_platoon", "default@1400"}) {
-      const std::string file = std::string(name).substr(0, std::string(name).find('@'));
-      Recorded r;
-      r.scenario = turnlab::sim::LoadScenarioFile(std::string(TURNLAB_SOURCE_DIR) +
-                                                  "/assets/scenarios/" + file + ".yaml");
-      r.scenario.planner.name = "icmp";
-      if (std::string(name).find('@') != std::string::npos) r.scenario.traffic.flow_rate_vph = 1400;
-      turnlab::sim::RunScenario(r.scenario, [&](const turnlab::world::Intersection& x) {
-        return std::make_unique<RecordingPlanner>(turnlab::sim::MakePlanner("icmp", r.scenario, x),
-                                                  r.snapshots);
-      });
-      all.push_back(std::move(r));
-    }
-    return all;
-  }();
+  static const std::vector<Recorded> recorded = {Record("default"), Record("low_flow"),
+                                                 Record("dense_platoon"), Record("default", 1400)};
   return recorded;
 }
 
@@ -110,23 +111,9 @@ BENCHMARK(BM_IcmpPlanningCycle)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // Dense traffic: the default scenario at 1600 veh/h, four seeds.
 const std::vector<Recorded>& DenseSnapshots() {
-  static const std::vector<Recorded> recorded = [] {
-    std::vector<Recorded> all;
-    for (const int seed : {1, 2, 3, 4}) {
-      Recorded r;
-      r.scenario = turnlab::sim::LoadScenarioFile(std::string(TURNLAB_SOURCE_DIR) +
-                                                  "/assets/scenarios/default.yaml");
-      r.scenario.planner.name = "icmp";
-      r.scenario.traffic.flow_rate_vph = 1600;
-      r.scenario.seed = seed;
-      turnlab::sim::RunScenario(r.scenario, [&](const turnlab::world::Intersection& x) {
-        return std::make_unique<RecordingPlanner>(turnlab::sim::MakePlanner("icmp", r.scenario, x),
-                                                  r.snapshots);
-      });
-      all.push_back(std::move(r));
-    }
-    return all;
-  }();
+  static const std::vector<Recorded> recorded = {
+      Record("default", 1600, 1), Record("default", 1600, 2), Record("default", 1600, 3),
+      Record("default", 1600, 4)};
   return recorded;
 }
 
