@@ -9,6 +9,7 @@
 
 #include "app/cli.h"
 #include "common/atomic_file.h"
+#include "common/error.h"
 #include "common/format.h"
 #include "datasets/intent_eval.h"
 #include "datasets/interaction_tracks.h"
@@ -63,6 +64,7 @@ struct IntentFlags {
   int resamples = 1000;
   long long seed = 1;
   bool curve = false;
+  bool fit_drivers = false;
 };
 
 // Bin edges of the printed yield curve [m/s^2].
@@ -82,6 +84,18 @@ std::string FitJson(const datasets::ThresholdFit& fit) {
          ", \"resamples\": " + std::to_string(fit.resamples) + "}";
 }
 
+std::string ProbitJson(const datasets::ProbitFit& p) {
+  return "{\"mu\": " + FormatG(p.mu, 15) + ", \"sigma\": " + FormatG(p.sigma, 15) +
+         ", \"mu_lo\": " + FormatG(p.mu_lo, 15) + ", \"mu_hi\": " + FormatG(p.mu_hi, 15) +
+         ", \"sigma_lo\": " + FormatG(p.sigma_lo, 15) +
+         ", \"sigma_hi\": " + FormatG(p.sigma_hi, 15) +
+         ", \"log_likelihood\": " + FormatG(p.log_likelihood, 15) +
+         ", \"records\": " + std::to_string(p.records) +
+         ", \"yields\": " + std::to_string(p.yields) +
+         ", \"resamples\": " + std::to_string(p.resamples) +
+         ", \"degenerate\": " + std::to_string(p.degenerate) + "}";
+}
+
 void PrintScore(const char* name, const datasets::IntentScore& s) {
   std::printf("  %-28s accuracy %6.2f %%  recall %6.2f %%  (TP %d, FP %d, TN %d, FN %d)\n", name,
               s.accuracy_pct, s.recall_pct, s.tp, s.fp, s.tn, s.fn);
@@ -96,6 +110,15 @@ int RunIntentEval(const IntentFlags& f) {
   if (f.fit) {
     fit_paper = datasets::FitThreshold(samples, false, f.resamples, f.seed);
     fit_physical = datasets::FitThreshold(samples, true, f.resamples, f.seed);
+  }
+  datasets::ProbitFit drivers;
+  if (f.fit_drivers) {
+    try {
+      drivers = datasets::FitYieldProbit(samples, f.resamples, f.seed);
+    } catch (const InputError& e) {
+      throw InputError(f.data + ": --fit-drivers on the " + f.control +
+                       " interactions: " + e.what());
+    }
   }
   if (f.json) {
     std::string s =
@@ -119,6 +142,7 @@ int RunIntentEval(const IntentFlags& f) {
       }
       s += ", \"curve\": [" + bins + "]";
     }
+    if (f.fit_drivers) s += ", \"drivers\": " + ProbitJson(drivers);
     std::printf("%s}\n", s.c_str());
     return kExitOk;
   }
@@ -144,6 +168,17 @@ int RunIntentEval(const IntentFlags& f) {
                 fit_paper.lo, fit_paper.hi, fit_paper.accuracy_pct);
     std::printf("  physical:   H* = %.3f m/s^2 [%.3f, %.3f], accuracy %.2f %%\n", fit_physical.h,
                 fit_physical.lo, fit_physical.hi, fit_physical.accuracy_pct);
+  }
+  if (f.fit_drivers) {
+    std::printf(
+        "driver thresholds H_i ~ N(mu, sigma), P(yield | ã_c) = Phi((ã_c - mu) / sigma), maximum "
+        "likelihood on %d interactions (%d yields); bootstrap %d resamples, seed %lld, 90 %% "
+        "interval (%d resamples without a fit left out):\n",
+        drivers.records, drivers.yields, drivers.resamples, f.seed, drivers.degenerate);
+    std::printf("  mu    = %.3f m/s^2 [%.3f, %.3f]\n", drivers.mu, drivers.mu_lo, drivers.mu_hi);
+    std::printf("  sigma = %.3f m/s^2 [%.3f, %.3f]\n", drivers.sigma, drivers.sigma_lo,
+                drivers.sigma_hi);
+    std::printf("  log-likelihood %.3f nats\n", drivers.log_likelihood);
   }
   return kExitOk;
 }
@@ -176,6 +211,9 @@ void AddIntentCommands(CLI::App& app, Action& action) {
   eval->add_flag("--json", f->json, "Print JSON");
   eval->add_flag("--fit", f->fit, "Fit H with a bootstrap 90 % interval");
   eval->add_flag("--curve", f->curve, "Print the yield share per ã_c bin");
+  eval->add_flag("--fit-drivers", f->fit_drivers,
+                 "Fit the driver model's threshold distribution N(mu, sigma) to the yields (probit "
+                 "in ã_c) with a bootstrap 90 % interval");
   eval->add_option("--control", f->control, "Class of interactions")
       ->check(CLI::IsMember({"permissive", "stop", "all_way_stop", "all"}));
   eval->add_option("--resamples", f->resamples, "Bootstrap resamples")

@@ -56,6 +56,29 @@ struct ThresholdFit {
 ThresholdFit FitThreshold(const std::vector<IntentSample>& samples, bool physical, int resamples,
                           std::uint64_t seed);
 
+/// The driver model's threshold distribution fitted to recorded yields: an oncoming driver yields
+/// when ã_c exceeds its threshold H_i ~ N(mu, sigma) (world::DriverParams, docs/design.md
+/// "World"), so P(yield | ã_c) = Phi((ã_c - mu) / sigma), a probit in ã_c fitted by maximum
+/// likelihood (the yield-delay rule is not in it).
+struct ProbitFit {
+  double mu = 0.0;              // [m/s^2]
+  double sigma = 0.0;           // [m/s^2]
+  double log_likelihood = 0.0;  // [nats] at (mu, sigma)
+  int records = 0;
+  int yields = 0;
+  double mu_lo = 0.0, mu_hi = 0.0;  // [m/s^2] 5 % and 95 % quantiles over the resamples
+  double sigma_lo = 0.0, sigma_hi = 0.0;
+  int resamples = 0;   // bootstrap resamples drawn
+  int degenerate = 0;  // of them without a fit (separated by ã_c, or falling with it), left out
+};
+
+/// Fits (mu, sigma) by Newton's method on the concave log-likelihood in (a, b) = (-mu / sigma,
+/// 1 / sigma), then refits `resamples` bootstrap resamples drawn from RandomStream(seed). Throws
+/// InputError when the samples have no fit: fewer than 2, all one outcome, every yield at or
+/// above every preempt's ã_c (sigma -> 0), or a yield share that falls with ã_c.
+ProbitFit FitYieldProbit(const std::vector<IntentSample>& samples, int resamples,
+                         std::uint64_t seed);
+
 /// The scored interactions of `path` (interactions.csv of `turnlab data import`) of class
 /// `control` ("all": every class). Throws CsvError naming the file, line and column.
 std::vector<IntentSample> LoadIntentSamples(const std::filesystem::path& path,

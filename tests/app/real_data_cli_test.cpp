@@ -94,6 +94,42 @@ TEST(RealDataCli, HeldOutLogLikelihoodOfFitIsWhatScoreGivesOnTheSameRows) {
       << score.output << " vs " << value;
 }
 
+TEST(RealDataCli, FitDriversGivesTheThresholdDistributionOrSaysWhyNot) {
+  const auto out = Out("fit_drivers");
+  std::filesystem::create_directories(out);
+  // yields rise with ã_c and overlap the preempts between 0 and 1 m/s^2
+  {
+    std::ofstream f(out / "pairs.csv");
+    f << "control,preempt,scored,a_c,a_c_physical\n";
+    const char* rows[] = {"1,-2", "1,-1", "1,0", "0,0.2", "1,0.5", "0,0.8", "1,1", "0,2", "0,3"};
+    for (const char* r : rows) {
+      const std::string row(r);
+      f << "permissive," << row.substr(0, 1) << ",1,0," << row.substr(2) << "\n";
+    }
+  }
+  const std::string data = (out / "pairs.csv").string();
+  Result r = Cli("intent eval --data " + data + " --fit-drivers --resamples 50 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"drivers\": {\"mu\": 0."), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"records\": 9, \"yields\": 4, \"resamples\": 50"), std::string::npos)
+      << r.output;
+  r = Cli("intent eval --data " + data + " --fit-drivers --resamples 50");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("on 9 interactions (4 yields)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  sigma = "), std::string::npos) << r.output;
+  // the fictional crossing's two scored pairs are separated: no fit
+  const Result import = Cli("data import --tracks " + kFiles + "tracks.csv --map " + kFiles +
+                            "crossing.osm --out " + (out / "import").string());
+  ASSERT_EQ(import.exit_code, 0) << import.output;
+  r = Cli("intent eval --data " + (out / "import" / "interactions.csv").string() +
+          " --fit-drivers");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("interactions.csv: --fit-drivers on the permissive interactions: every "
+                          "yield is at or above every preempt"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(RealDataCli, BadFilesExitTwoNamingFileLineAndColumn) {
   const auto out = Out("bad");
   std::filesystem::create_directories(out);

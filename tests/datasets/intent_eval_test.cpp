@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "common/error.h"
+#include "common/random.h"
 #include "datasets/naturalistic_data.h"
 
 namespace turnlab::datasets {
@@ -76,6 +79,97 @@ TEST(IntentEval, LoadsScoredRowsOfTheClass) {
   EXPECT_EQ(LoadIntentSamples(path, "all").size(), 2u);
   EXPECT_THROW(LoadIntentSamples(path, "all_way_stop"), CsvError);
   std::filesystem::remove(path);
+}
+
+// n interactions with ã_c uniform on [lo, hi] whose drivers yield when ã_c exceeds a threshold
+// drawn from N(mu, sigma), the driver model's rule.
+std::vector<IntentSample> ThresholdDrivers(int n, double mu, double sigma, double lo, double hi,
+                                           std::uint64_t seed) {
+  RandomStream rng(seed);
+  std::vector<IntentSample> out;
+  for (int i = 0; i < n; ++i) {
+    const double x = rng.Uniform(lo, hi);
+    const double h_i = rng.Normal(mu, sigma);
+    out.push_back({!(x > h_i), 0.0, x});
+  }
+  return out;
+}
+
+TEST(IntentEval, ProbitFitRecoversTheThresholdDistribution) {
+  const auto samples = ThresholdDrivers(4000, 1.2, 0.6, -3.0, 4.0, 11);
+  const ProbitFit fit = FitYieldProbit(samples, 200, 3);
+  EXPECT_NEAR(fit.mu, 1.2, 0.06);
+  EXPECT_NEAR(fit.sigma, 0.6, 0.06);
+  EXPECT_EQ(fit.records, 4000);
+  EXPECT_LT(fit.mu_lo, fit.mu);
+  EXPECT_GT(fit.mu_hi, fit.mu);
+  EXPECT_LT(fit.sigma_lo, fit.sigma);
+  EXPECT_GT(fit.sigma_hi, fit.sigma);
+  EXPECT_LT(fit.mu_hi - fit.mu_lo, 0.2);
+  EXPECT_EQ(fit.degenerate, 0);
+  // the maximum: moving either parameter lowers the log-likelihood
+  auto ll = [&](double mu, double sigma) {
+    double s = 0.0;
+    for (const auto& x : samples) {
+      const double p = 0.5 * std::erfc(-(x.a_c_physical - mu) / sigma / std::sqrt(2.0));
+      s += std::log(x.preempt ? 1.0 - p : p);
+    }
+    return s;
+  };
+  EXPECT_NEAR(ll(fit.mu, fit.sigma), fit.log_likelihood, 1e-6);
+  for (const double d : {-0.01, 0.01}) {
+    EXPECT_LT(ll(fit.mu + d, fit.sigma), fit.log_likelihood);
+    EXPECT_LT(ll(fit.mu, fit.sigma + d), fit.log_likelihood);
+  }
+  // the paper's drivers, narrow and negative, too
+  const ProbitFit paper = FitYieldProbit(ThresholdDrivers(3000, -0.15, 0.05, -0.5, 0.2, 5), 0, 1);
+  EXPECT_NEAR(paper.mu, -0.15, 0.005);
+  EXPECT_NEAR(paper.sigma, 0.05, 0.006);
+  EXPECT_EQ(paper.mu_lo, paper.mu);  // no resamples: the interval is the estimate
+}
+
+TEST(IntentEval, ProbitBootstrapIsDeterministicPerSeed) {
+  const auto samples = ThresholdDrivers(300, 0.5, 1.0, -3.0, 3.0, 2);
+  const ProbitFit a = FitYieldProbit(samples, 100, 9);
+  const ProbitFit b = FitYieldProbit(samples, 100, 9);
+  const ProbitFit c = FitYieldProbit(samples, 100, 10);
+  EXPECT_EQ(a.mu_lo, b.mu_lo);
+  EXPECT_EQ(a.sigma_hi, b.sigma_hi);
+  EXPECT_EQ(a.mu, c.mu);
+  EXPECT_NE(a.mu_lo, c.mu_lo);
+}
+
+TEST(IntentEval, ProbitRefusesSamplesWithoutAFit) {
+  auto message = [](const std::vector<IntentSample>& s) {
+    try {
+      FitYieldProbit(s, 10, 1);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({{true, 0, -1.0}}).find("at least 2"), std::string::npos);
+  EXPECT_NE(message({{true, 0, -1.0}, {true, 0, 1.0}}).find("only preempts"), std::string::npos);
+  // every yield above every preempt: sigma -> 0
+  EXPECT_NE(message({{true, 0, -1.0}, {true, 0, 0.0}, {false, 0, 0.0}, {false, 0, 2.0}})
+                .find("spread tends to 0"),
+            std::string::npos);
+  EXPECT_NE(message({{false, 0, -1.0}, {true, 0, 0.5}, {true, 0, 2.0}}).find("falls with"),
+            std::string::npos);
+  // overlapping, but the yields mostly below the preempts
+  EXPECT_NE(message({{false, 0, -2.0},
+                     {false, 0, -1.0},
+                     {true, 0, -1.5},
+                     {true, 0, 1.0},
+                     {true, 0, 2.0},
+                     {false, 0, 1.5}})
+                .find("falls with"),
+            std::string::npos);
+  // one overlap is enough for a fit
+  const ProbitFit fit =
+      FitYieldProbit({{true, 0, -1.0}, {false, 0, -0.5}, {true, 0, 0.0}, {false, 0, 2.0}}, 50, 1);
+  EXPECT_GT(fit.sigma, 0.0);
+  EXPECT_GT(fit.degenerate, 0);  // resamples that lost the overlap
 }
 
 }  // namespace
