@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string_view>
+#include <utility>
 
 #include "common/atomic_file.h"
 #include "common/format.h"
@@ -69,7 +70,9 @@ std::string TrackRow(int id, long frame, long ms, const Vec2& c, const Vec2& v, 
 }
 
 // Rows sorted by track and frame, frames counted from 1 (recording instant k is frame k + 1), the
-// oncoming vehicles under their ids, the ego last, one above the largest of them.
+// oncoming vehicles under their ids, the ego last, one above the largest of them. A run that ends
+// between two recording instants (a collision at 20.11 s) records its last state too; its frame
+// would repeat the one before (20.1 s), which INTERACTION's frames never do, so it is left out.
 std::string TracksCsv(const RunLog& log) {
   const double rec_dt = log.scenario.simulation.record_dt_s;
   const auto& vp = log.scenario.ego.vehicle;
@@ -84,11 +87,16 @@ std::string TracksCsv(const RunLog& log) {
     return a->id < b->id;  // stable: each track keeps its time order
   });
   std::string out = "track_id,frame_id,timestamp_ms,agent_type,x,y,vx,vy,psi_rad,length,width\n";
+  std::pair<int, long> last{-1, 0};  // track and frame of the row before
   for (const VehicleSample* m : rows) {
+    if (std::pair<int, long>{m->id, frame(m->t)} == last) continue;
+    last = {m->id, frame(m->t)};
     out += TrackRow(m->id, frame(m->t), std::lround(m->t * 1000.0), m->state.position,
                     m->state.velocity(), m->state.yaw, m->box.length, m->box.width);
   }
   for (const double t : log.record_times) {
+    if (std::pair<int, long>{ego_id, frame(t)} == last) continue;
+    last = {ego_id, frame(t)};
     if (const EgoSample* e = EgoAt(log, t)) {
       const VehicleState& s = e->state;
       out += TrackRow(ego_id, frame(t), std::lround(t * 1000.0),

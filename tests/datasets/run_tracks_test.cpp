@@ -59,6 +59,21 @@ TEST(RunTracks, InteractionsReaderTakesATracksCsvAndGivesTheRunsTracksBack) {
   EXPECT_EQ(read.size(), log.vehicles.size() + log.record_times.size());
 }
 
+TEST(RunTracks, ALastStateBetweenRecordingInstantsRepeatsNoFrame) {
+  // a run that ends on a collision at 20.11 s records its state then, after the one of 20.1 s
+  sim::RunLog log = sim::RunScenario(Medium());
+  ASSERT_FALSE(log.vehicles.empty());
+  sim::VehicleSample late = log.vehicles.back();
+  late.t += 0.01;
+  log.vehicles.push_back(late);
+  log.record_times.push_back(log.record_times.back() + 0.01);
+  const std::string text = logs::TracksCsv(log);
+  const std::vector<RecordedTrack> tracks = ParseInteractionTracks(text, "tracks.csv");
+  std::size_t rows = 0;
+  for (const auto& t : tracks) rows += t.samples.size();
+  EXPECT_EQ(rows, log.vehicles.size() + log.record_times.size() - 2);
+}
+
 TEST(RunTracks, NegativeZeroIsWrittenAsZero) {
   sim::RunLog log = sim::RunScenario(Medium());
   ASSERT_FALSE(log.vehicles.empty());
