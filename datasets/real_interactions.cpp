@@ -302,7 +302,58 @@ bool NaturalisticRow(const TrackPath& left, const TrackPath& onc, const RealInte
 }
 
 // Left-turn record of a complete left turn (header of LeftTurnRecord).
-LeftTurnRecord LeftTurn(const LaneletMap& map, const TrackPath& tp) {
+// The oncoming lanes the left turn crosses and their widths (LeftTurnRecord). The whole path
+// counts: before its turn a left-turner runs beside the oncoming lanes, after it across the
+// lanes of the road it enters, so only the oncoming lanes are crossed at an opposite heading.
+void CrossedLanes(const LaneletMap& map, const ImportOptions& o, const TrackPath& tp,
+                  LeftTurnRecord* rec) {
+  const std::vector<Vec2>& turn = tp.path;
+  const std::vector<double>& turn_s = tp.path_s;
+  if (turn.size() < 2) return;
+  const double opposite = tp.start_heading + kPi;
+  std::vector<std::pair<double, double>> crossings;  // station on the turn, lane width
+  for (const Lanelet& ll : map.lanelets) {
+    const auto& c = ll.centreline;
+    if (c.size() < 3 || ll.left.size() < 2 || ll.right.size() < 2) continue;
+    if (std::abs(AngleDiff(SegmentHeading(c, 0), SegmentHeading(c, c.size() - 2))) >
+        DegToRad(o.through_max_deg)) {
+      continue;  // a turning lanelet
+    }
+    std::vector<double> c_s;
+    for (std::size_t k = 0; k < c.size(); ++k) c_s.push_back(static_cast<double>(k));
+    Vec2 p;
+    double sa = 0.0, sb = 0.0;
+    if (!FirstCrossing(turn, turn_s, c, c_s, &p, &sa, &sb)) continue;
+    const std::size_t seg = std::min(static_cast<std::size_t>(sb), c.size() - 2);
+    if (std::abs(AngleDiff(SegmentHeading(c, seg), opposite)) >
+        DegToRad(o.opposite_tolerance_deg)) {
+      continue;
+    }
+    crossings.push_back({sa, DistanceToPolyline(ll.left, p) + DistanceToPolyline(ll.right, p)});
+  }
+  std::sort(crossings.begin(), crossings.end());
+  double width_sum = 0.0, last = -kInf;
+  int in_lane = 0;
+  std::vector<double> widths;
+  for (const auto& [at, width] : crossings) {
+    if (at - last > 2.0 && in_lane > 0) {
+      widths.push_back(width_sum / in_lane);
+      width_sum = 0.0;
+      in_lane = 0;
+    }
+    width_sum += width;
+    ++in_lane;
+    last = at;
+  }
+  if (in_lane > 0) widths.push_back(width_sum / in_lane);
+  rec->lanes_crossed = static_cast<int>(widths.size());
+  if (!widths.empty()) {
+    rec->lane_width_m = 0.0;
+    for (const double w : widths) rec->lane_width_m += w / static_cast<double>(widths.size());
+  }
+}
+
+LeftTurnRecord LeftTurn(const LaneletMap& map, const ImportOptions& o, const TrackPath& tp) {
   const RecordedTrack& t = *tp.track;
   LeftTurnRecord rec;
   rec.file = tp.file;
@@ -346,6 +397,10 @@ LeftTurnRecord LeftTurn(const LaneletMap& map, const TrackPath& tp) {
     }
   }
   rec.exit_speed_mps = tp.speed[end];
+  rec.turn_length_m = tp.s[end] - tp.s[start];
+  rec.turn_deg = RadToDeg(AngleDiff(HeadingAt(tp, tp.s[end]), HeadingAt(tp, tp.s[start])));
+  rec.turn_radius_m = rec.turn_deg > 0.0 ? rec.turn_length_m / DegToRad(rec.turn_deg) : kNaN;
+  CrossedLanes(map, o, tp, &rec);
   return rec;
 }
 
@@ -415,7 +470,7 @@ ImportResult ImportInteraction(const LaneletMap& map,
   int run = 0;
   for (const auto& left : paths) {
     if (left.summary.manoeuvre != Manoeuvre::kLeft || left.turn_start < 0) continue;
-    LeftTurnRecord rec = LeftTurn(map, left);
+    LeftTurnRecord rec = LeftTurn(map, o, left);
     std::vector<RealInteraction> pairs;
     std::vector<const TrackPath*> partners;
     for (const auto& onc : paths) {
@@ -517,14 +572,17 @@ std::string InteractionsCsvText(const ImportResult& r) {
 std::string LeftTurnsCsvText(const ImportResult& r) {
   std::string s =
       "file,track_id,entry_arm,exit_arm,control,entry,entry_speed_mps,min_speed_mps,"
-      "exit_speed_mps,entry_to_exit_s,peak_lat_accel_mps2,waiting_s,interactions\n";
+      "exit_speed_mps,entry_to_exit_s,peak_lat_accel_mps2,waiting_s,interactions,turn_length_m,"
+      "turn_deg,turn_radius_m,lanes_crossed,lane_width_m\n";
   for (const auto& x : r.left_turns) {
     s += std::to_string(x.file) + "," + std::to_string(x.track) + "," + x.entry_arm + "," +
          x.exit_arm + "," + x.control + "," + (x.stop_line ? "stop_line" : "turn_start") + "," +
          Num(x.entry_speed_mps, 3) + "," + Num(x.min_speed_mps, 3) + "," +
          Num(x.exit_speed_mps, 3) + "," + Num(x.entry_to_exit_s, 3) + "," +
          Num(x.peak_lat_accel_mps2, 3) + "," + Num(x.waiting_s, 1) + "," +
-         std::to_string(x.interactions) + "\n";
+         std::to_string(x.interactions) + "," + Num(x.turn_length_m, 2) + "," + Num(x.turn_deg, 1) +
+         "," + Num(x.turn_radius_m, 2) + "," + std::to_string(x.lanes_crossed) + "," +
+         Num(x.lane_width_m, 2) + "\n";
   }
   return s;
 }

@@ -30,6 +30,7 @@
 //   (and the left-turner's speed 1 s before for its acceleration), never a later one.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -109,6 +110,17 @@ struct LeftTurnRecord {
   double peak_lat_accel_mps2 = 0.0;  // [m/s^2] largest |v x a| / |v| at > 2 m/s in the turn
   double waiting_s = 0.0;            // [s] below 0.5 m/s from 30 m before the entry to the exit
   int interactions = 0;              // pairs with oncoming vehicles
+  // geometry: the centre path from the turn start to the turn end
+  double turn_length_m = 0.0;  // [m] its length
+  double turn_deg = 0.0;       // [deg] heading change over it (+ left)
+  double turn_radius_m = 0.0;  // [m] mean radius, turn_length / turn angle
+  // oncoming lanes crossed: map lanelets running straight (within through_max_deg end to end)
+  // whose centreline the centre path crosses at a heading within opposite_tolerance_deg of
+  // opposite to the approach; crossings within 2 m of each other along the path are one lane
+  int lanes_crossed = 0;
+  double lane_width_m =
+      std::numeric_limits<double>::quiet_NaN();  // [m] mean width (bound to bound) of those lanes
+                                                 // at the crossing
 };
 
 struct ImportResult {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/angles.h"
 #include "common/format.h"
 
 namespace turnlab::datasets {
@@ -170,6 +171,52 @@ TEST(RealInteractions, EarlierOncomingVehiclePreemptsAtTheCrossingOfThePaths) {
   ASSERT_EQ(r.naturalistic.size(), 1u);
   EXPECT_FALSE(r.naturalistic[0].following);
   EXPECT_NEAR(r.naturalistic[0].v_s, 8.0, 1e-9);
+}
+
+TEST(RealInteractions, LeftTurnGeometryAndTheOncomingLanesItCrosses) {
+  // two southbound through lanelets (x in [-3.5, 0] and [-7.5, -3.5]), a northbound one the exit
+  // crosses (x in [-14, -10.5]) and a southbound one that turns: only the two through lanes count
+  std::string map = CrossingMap("");
+  std::string extra;
+  int id = 5000;
+  auto lanelet = [&](std::vector<Vec2> left, std::vector<Vec2> right) {
+    auto way = [&](const std::vector<Vec2>& pts) {
+      std::string refs;
+      for (const Vec2& p : pts) {
+        extra += "  <node id=\"" + std::to_string(id) + "\"><tag k=\"local_x\" v=\"" +
+                 FormatFixed(p.x, 2) + "\"/><tag k=\"local_y\" v=\"" + FormatFixed(p.y, 2) +
+                 "\"/></node>\n";
+        refs += "<nd ref=\"" + std::to_string(id++) + "\"/>";
+      }
+      extra += "  <way id=\"" + std::to_string(id) + "\">" + refs + "</way>\n";
+      return id++;
+    };
+    const int l = way(left), r = way(right);
+    extra += "  <relation id=\"" + std::to_string(id++) + "\"><member type=\"way\" ref=\"" +
+             std::to_string(l) + "\" role=\"left\"/><member type=\"way\" ref=\"" +
+             std::to_string(r) + "\" role=\"right\"/><tag k=\"type\" v=\"lanelet\"/></relation>\n";
+  };
+  lanelet({{0, 60}, {0, -60}}, {{-3.5, 60}, {-3.5, -60}});
+  lanelet({{-3.5, 60}, {-3.5, -60}}, {{-7.5, 60}, {-7.5, -60}});
+  lanelet({{-14.0, -60}, {-14.0, 60}}, {{-10.5, -60}, {-10.5, 60}});  // northbound, crossed
+  lanelet({{0, 60}, {0, 5}, {-20, -3.5}}, {{-3.5, 60}, {-3.5, 8}, {-20, 0}});  // turning
+  map.insert(map.rfind("</osm>"), extra);
+  const ImportResult r = ImportInteraction(ParseLaneletMap(map, "m.osm"), {Tracks(0.1)});
+  ASSERT_EQ(r.left_turns.size(), 1u);
+  const LeftTurnRecord& t = r.left_turns[0];
+  EXPECT_EQ(t.lanes_crossed, 2);
+  EXPECT_NEAR(t.lane_width_m, (3.5 + 4.0) / 2.0, 1e-6);
+  // the turn runs from 10 deg off north to within 10 deg of west on the 6.75 m circle (frames
+  // 0.8 m apart)
+  EXPECT_NEAR(t.turn_deg, 70.0, 6.0);
+  EXPECT_NEAR(t.turn_length_m, 6.75 * DegToRad(t.turn_deg), 0.5);
+  EXPECT_NEAR(t.turn_radius_m, 6.75, 0.5);
+  // no lanelet crossed: the counts are zero and the width empty
+  const ImportResult none =
+      ImportInteraction(ParseLaneletMap(CrossingMap(""), "m.osm"), {Tracks(0.1)});
+  EXPECT_EQ(none.left_turns[0].lanes_crossed, 0);
+  EXPECT_TRUE(std::isnan(none.left_turns[0].lane_width_m));
+  EXPECT_NE(LeftTurnsCsvText(none).find(",0,\n"), std::string::npos) << LeftTurnsCsvText(none);
 }
 
 TEST(RealInteractions, LaterOncomingVehicleYieldsAndFarOnesAreNoPairs) {
