@@ -23,12 +23,14 @@ def load_module():
 
 
 class YieldCurveFigureTest(unittest.TestCase):
-    def test_model_share_is_the_clamped_normal_cdf(self):
+    def test_model_share_is_the_normal_cdf(self):
         m = load_module()
         self.assertAlmostEqual(m.model_share(-0.15, -0.15, 0.05), 0.5)
-        self.assertEqual(m.model_share(-0.28, -0.15, 0.05), 0.0)  # below mean - 2.5 sd
-        self.assertEqual(m.model_share(-0.02, -0.15, 0.05), 1.0)
+        # DrawDriverTraits does not clamp H_i: 2.6 sd below the mean still yields sometimes
+        self.assertAlmostEqual(m.model_share(-0.28, -0.15, 0.05), 0.0046612, places=6)
         self.assertAlmostEqual(m.model_share(-0.10, -0.15, 0.05), 0.8413447, places=6)
+        self.assertEqual(m.model_share(0.1, 0.2, 0.0), 0.0)
+        self.assertEqual(m.model_share(0.3, 0.2, 0.0), 1.0)
 
     def test_writes_a_png_and_rejects_a_result_without_curve(self):
         curve = {"records": 5, "control": "permissive", "curve": [
@@ -44,6 +46,16 @@ class YieldCurveFigureTest(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
             with open(out, "rb") as f:
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+            # a simulated curve and a fitted model beside it
+            os.remove(out)
+            r = subprocess.run([sys.executable, SCRIPT, path, out, "--sim", "sim=" + path,
+                                "--model", "fit=1.2,0.6"], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertTrue(os.path.exists(out))
+            r = subprocess.run([sys.executable, SCRIPT, path, out, "--model", "fit=1.2"],
+                               capture_output=True, text=True)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("expected LABEL=MEAN,SD", r.stderr)
             with open(path, "w") as f:
                 json.dump({"records": 5}, f)
             r = subprocess.run([sys.executable, SCRIPT, path, out], capture_output=True, text=True)
