@@ -68,7 +68,8 @@ struct IntentFlags {
 };
 
 // Bin edges of the printed yield curve [m/s^2].
-const std::vector<double> kCurveEdges = {-3.0, -2.0, -1.0, -0.5, -0.15, 0.0, 0.5, 1.0, 2.0};
+const std::vector<double> kCurveEdges = {-3.0, -2.0, -1.0, -0.5, -0.15, 0.0,
+                                         0.5,  1.0,  2.0,  4.0,  8.0,   16.0};
 
 std::string ScoreJson(const datasets::IntentScore& s) {
   return "{\"records\": " + std::to_string(s.records) +

@@ -48,8 +48,8 @@ TEST(RealDataCli, ImportWritesPairsAndIntentEvalScoresThem) {
   const Result curve =
       Cli("intent eval --data " + (out / "interactions.csv").string() + " --curve --json");
   ASSERT_EQ(curve.exit_code, 0) << curve.output;
-  // the yielding pair has ã_c above 2 m/s^2 (the left-turner 15 m from P, the oncoming car 25 m)
-  EXPECT_NE(curve.output.find("{\"lo\": 2, \"hi\": null, \"records\": 1, \"yields\": 1}"),
+  // the yielding pair has ã_c in (4, 8] m/s^2 (the left-turner 15 m from P, the oncoming car 25 m)
+  EXPECT_NE(curve.output.find("{\"lo\": 4, \"hi\": 8, \"records\": 1, \"yields\": 1}"),
             std::string::npos)
       << curve.output;
 
