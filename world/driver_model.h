@@ -24,8 +24,11 @@ inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// Population parameters of the oncoming drivers. Per-driver traits are drawn from them.
 struct DriverParams {
-  double threshold_h_mps2 = -0.15;       // mean of H_i [m/s^2] (paper §4.2)
-  double threshold_h_sd_mps2 = 0.05;     // spread of H_i [m/s^2]
+  // H_i ~ N(5.2, 2.8): the probit fit to GL's recorded permissive yields (docs/real-data.md,
+  // `turnlab intent eval --fit-drivers`); the paper's §4.2 value, N(-0.15, 0.05) before
+  // 2026-12-21, is what assets/studies/paper.yaml pins
+  double threshold_h_mps2 = 5.2;         // mean of H_i [m/s^2]
+  double threshold_h_sd_mps2 = 2.8;      // spread of H_i [m/s^2]
   double delay_threshold_s = 3.39;       // mean of delta_i [s] (paper §4.2)
   double delay_threshold_sd_s = 0.5;     // spread of delta_i [s]
   double reaction_time_min_s = 0.5;      // tau_r ~ U[min, max] [s]
@@ -44,7 +47,7 @@ struct DriverParams {
   template <class V>
   void VisitFields(V&& v) {
     v(FieldInfo{"threshold_h_mps2", "m/s^2", "mean cooperative-acceleration threshold H",
-                Range::Closed(-5.0, 5.0)},
+                Range::Closed(-5.0, 20.0)},
       threshold_h_mps2);
     v(FieldInfo{"threshold_h_sd_mps2", "m/s^2", "spread of H over drivers",
                 Range::Closed(0.0, 5.0)},

@@ -45,7 +45,7 @@ struct ExplicitVehicle {
     v(FieldInfo{"length_m", "m", "vehicle length", Range::Closed(2.0, 20.0)}, length_m);
     v(FieldInfo{"width_m", "m", "vehicle width", Range::Closed(1.0, 3.0)}, width_m);
     v(FieldInfo{"threshold_h_mps2", "m/s^2", "own threshold H (omit to draw)",
-                Range::Closed(-5.0, 5.0)},
+                Range::Closed(-5.0, 20.0)},
       threshold_h_mps2);
     v(FieldInfo{"delay_threshold_s", "s", "own delay threshold (omit to draw)",
                 Range::Closed(0.0, 30.0)},

@@ -29,7 +29,9 @@ traffic:
     comfort_decel_mps2: 1.5  # [m/s^2] b
     min_gap_m: 2.0           # [m] s0
   driver:                # yield/preempt model (paper section 4.2)
-    threshold_h_mps2: -0.15   # [m/s^2] mean H: yield when the cooperative accel exceeds it
+    threshold_h_mps2: 5.2     # [m/s^2] mean H: yield when the cooperative accel exceeds it,
+    threshold_h_sd_mps2: 2.8  # [m/s^2] spread of H over drivers: fitted to recorded drivers
+                              # (docs/real-data.md; the paper's -0.15 and 0.05 in paper.yaml)
     delay_threshold_s: 3.39   # [s] mean yield-delay threshold
     reaction_time_min_s: 0.5  # [s] reaction times are uniform in [min, max]
     reaction_time_max_s: 1.5  # [s]

@@ -9,6 +9,7 @@ seed: 77
 scenarios: 25              # per sweep point
 set:
   duration_s: 60
+  traffic.driver.threshold_h_mps2: -0.15     # the paper's mean H_i (the default before 2026-12-21)
 draw:
   traffic.flow_rate_vph: [600, 1400]
 sweep:

@@ -14,6 +14,8 @@ seed: 2024
 scenarios: 50              # per flow group and sweep point
 set:
   duration_s: 60
+  traffic.driver.threshold_h_mps2: -0.15     # the paper's drivers, H_i ~ N(-0.15, 0.05) m/s^2
+  traffic.driver.threshold_h_sd_mps2: 0.05   # (the defaults before 2026-12-21)
 sweep:
   planner.icmp.speed_to_d: [ramp, comfort]
   planner.icmp.speed.normalisation: [pooled, fixed]

@@ -10,6 +10,8 @@ seed: 2024
 scenarios: 50              # per flow group
 set:
   duration_s: 60           # a run that has not crossed by then is a timeout (censored)
+  traffic.driver.threshold_h_mps2: -0.15     # the paper's drivers, H_i ~ N(-0.15, 0.05) m/s^2
+  traffic.driver.threshold_h_sd_mps2: 0.05   # (the defaults before 2026-12-21)
 cells:                     # the flow groups of §5.3, drawn uniformly per scenario
   - name: low
     draw: {traffic.flow_rate_vph: [300, 800]}

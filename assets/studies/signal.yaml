@@ -23,6 +23,8 @@ set:
   signal.green_s: 38
   signal.yellow_s: 5
   signal.all_red_s: 2
+  traffic.driver.threshold_h_mps2: -0.15     # the paper's drivers, H_i ~ N(-0.15, 0.05) m/s^2
+  traffic.driver.threshold_h_sd_mps2: 0.05   # (the defaults before 2026-12-21)
 draw:
   signal.offset_s: [0, 90]   # the ego's arrival over the whole cycle
 cells:

@@ -19,6 +19,8 @@ set:
   signal.yellow_s: 5
   signal.all_red_s: 2
   simulation.run_out_m: 50
+  traffic.driver.threshold_h_mps2: -0.15     # the paper's drivers, H_i ~ N(-0.15, 0.05) m/s^2
+  traffic.driver.threshold_h_sd_mps2: 0.05   # (the defaults before 2026-12-21)
 cells:
   - {name: free, set: {traffic.flow_rate_vph: 0}}
   - {name: q600, set: {traffic.flow_rate_vph: 600}}

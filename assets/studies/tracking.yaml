@@ -10,6 +10,8 @@ seed: 606
 scenarios: 2               # per sweep point: the same scenarios at every point
 set:
   duration_s: 60
+  traffic.driver.threshold_h_mps2: -0.15     # the paper's drivers, H_i ~ N(-0.15, 0.05) m/s^2
+  traffic.driver.threshold_h_sd_mps2: 0.05   # (the defaults before 2026-12-21)
 draw:
   traffic.flow_rate_vph: [500, 1300]
 sweep:
