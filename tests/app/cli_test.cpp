@@ -80,7 +80,7 @@ TEST_F(CliTest, OnTheEmptyRoadTheIcmpIsTheFastestAndWithin15PercentOfTheLeastTim
 }
 
 TEST_F(CliTest, ShippedScenariosValidate) {
-  for (const char* name : {"default", "low_flow", "dense_platoon"}) {
+  for (const char* name : {"default", "low_flow", "dense_platoon", "gl_like"}) {
     const Result r =
         Cli("validate " + std::string(TURNLAB_SOURCE_DIR) + "/assets/scenarios/" + name + ".yaml");
     EXPECT_EQ(r.exit_code, 0) << r.output;

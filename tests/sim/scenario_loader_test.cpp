@@ -180,7 +180,7 @@ TEST(ShippedScenarios, DensePlatoonGapPlannerWaitsForTheWholePlatoon) {
 
 TEST(EmbeddedScenarios, AreByteCopiesOfTheAssetFiles) {
   const std::vector<std::string_view> names = EmbeddedScenarioNames();
-  for (const std::string_view shipped : {"default", "dense_platoon", "low_flow"}) {
+  for (const std::string_view shipped : {"default", "dense_platoon", "gl_like", "low_flow"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), shipped), names.end()) << shipped;
   }
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
