@@ -66,6 +66,9 @@ if(TURNLAB_PYTHON3)
   add_test(NAME scripts_yield_curve_figure
            COMMAND ${TURNLAB_PYTHON3} ${TURNLAB_ROOT}/tests/scripts/yield_curve_figure_test.py
            WORKING_DIRECTORY ${TURNLAB_ROOT})
+  add_test(NAME scripts_real_data
+           COMMAND ${TURNLAB_PYTHON3} ${TURNLAB_ROOT}/tests/scripts/real_data_scripts_test.py
+           WORKING_DIRECTORY ${TURNLAB_ROOT})
 endif()
 
 # scripts/run-benchmarks.sh (make bench) on stand-in benchmark programs.
