@@ -118,7 +118,7 @@ def main(argv):
     ax.set_ylabel("share of oncoming drivers who yield [%]")
     ax.set_ylim(-5, 105)
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper left", fontsize=7)
+    ax.legend(loc="lower right", fontsize=7)
     fig.tight_layout()
     fig.savefig(args.out_png, dpi=110)
     print("written to %s" % args.out_png)
