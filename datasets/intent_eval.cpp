@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "common/angles.h"
 #include "common/error.h"
 #include "common/random.h"
 #include "datasets/naturalistic_data.h"
@@ -64,11 +65,11 @@ IntentScore Score(const std::vector<IntentSample>& samples, Rule predict_preempt
 // log Phi(z) and the inverse Mills ratio phi(z) / Phi(z), stable far in the lower tail.
 double LogPhi(double z) {
   if (z > -30.0) return std::log(0.5 * std::erfc(-z / std::sqrt(2.0)));
-  return -0.5 * z * z - std::log(-z) - 0.5 * std::log(2.0 * M_PI) + std::log1p(-1.0 / (z * z));
+  return -0.5 * z * z - std::log(-z) - 0.5 * std::log(2.0 * kPi) + std::log1p(-1.0 / (z * z));
 }
 double Mills(double z) {
   if (z > -30.0) {
-    const double pdf = std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI);
+    const double pdf = std::exp(-0.5 * z * z) / std::sqrt(2.0 * kPi);
     return pdf / (0.5 * std::erfc(-z / std::sqrt(2.0)));
   }
   return -z / (1.0 - 1.0 / (z * z));  // asymptotic series
