@@ -23,6 +23,9 @@ traffic:
   flow_rate_vph: 0.0     # [veh/h] no random flow: only the vehicles listed below
   idm:
     time_headway_s: 1.0  # [s] IDM T: dense-platoon drivers keep short headways (default 1.5)
+  driver:                # the paper's drivers, H_i ~ N(-0.15, 0.05) m/s^2 (the defaults are
+    threshold_h_mps2: -0.15     # fitted to recorded drivers, docs/real-data.md)
+    threshold_h_sd_mps2: 0.05
   vehicles:              # distance_to_stop_line_m [m] of the front bumper; speeds [m/s]
     - {lane: 1, distance_to_stop_line_m: 5.0, speed_mps: 13.0, desired_speed_mps: 13.0}
     - {lane: 1, distance_to_stop_line_m: 34.0, speed_mps: 13.0, desired_speed_mps: 13.0}
