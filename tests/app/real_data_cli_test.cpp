@@ -48,8 +48,8 @@ TEST(RealDataCli, ImportWritesPairsAndIntentEvalScoresThem) {
   const Result curve =
       Cli("intent eval --data " + (out / "interactions.csv").string() + " --curve --json");
   ASSERT_EQ(curve.exit_code, 0) << curve.output;
-  // the yielding pair has ã_c above 2 m/s^2 (the left-turner 15 m from P, the oncoming car 25 m)
-  EXPECT_NE(curve.output.find("{\"lo\": 2, \"hi\": null, \"records\": 1, \"yields\": 1}"),
+  // the yielding pair has ã_c in (4, 8] m/s^2 (the left-turner 15 m from P, the oncoming car 25 m)
+  EXPECT_NE(curve.output.find("{\"lo\": 4, \"hi\": 8, \"records\": 1, \"yields\": 1}"),
             std::string::npos)
       << curve.output;
 
@@ -92,6 +92,42 @@ TEST(RealDataCli, HeldOutLogLikelihoodOfFitIsWhatScoreGivesOnTheSameRows) {
   EXPECT_NE(score.output.find("124 rows (every 3-th)"), std::string::npos) << score.output;
   EXPECT_NE(score.output.find("mean log-likelihood per sample: " + value), std::string::npos)
       << score.output << " vs " << value;
+}
+
+TEST(RealDataCli, FitDriversGivesTheThresholdDistributionOrSaysWhyNot) {
+  const auto out = Out("fit_drivers");
+  std::filesystem::create_directories(out);
+  // yields rise with ã_c and overlap the preempts between 0 and 1 m/s^2
+  {
+    std::ofstream f(out / "pairs.csv");
+    f << "control,preempt,scored,a_c,a_c_physical\n";
+    const char* rows[] = {"1,-2", "1,-1", "1,0", "0,0.2", "1,0.5", "0,0.8", "1,1", "0,2", "0,3"};
+    for (const char* r : rows) {
+      const std::string row(r);
+      f << "permissive," << row.substr(0, 1) << ",1,0," << row.substr(2) << "\n";
+    }
+  }
+  const std::string data = (out / "pairs.csv").string();
+  Result r = Cli("intent eval --data " + data + " --fit-drivers --resamples 50 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"drivers\": {\"mu\": 0."), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"records\": 9, \"yields\": 4, \"resamples\": 50"), std::string::npos)
+      << r.output;
+  r = Cli("intent eval --data " + data + " --fit-drivers --resamples 50");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("on 9 interactions (4 yields)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  sigma = "), std::string::npos) << r.output;
+  // the fictional crossing's two scored pairs are separated: no fit
+  const Result import = Cli("data import --tracks " + kFiles + "tracks.csv --map " + kFiles +
+                            "crossing.osm --out " + (out / "import").string());
+  ASSERT_EQ(import.exit_code, 0) << import.output;
+  r = Cli("intent eval --data " + (out / "import" / "interactions.csv").string() +
+          " --fit-drivers");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("interactions.csv: --fit-drivers on the permissive interactions: every "
+                          "yield is at or above every preempt"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(RealDataCli, BadFilesExitTwoNamingFileLineAndColumn) {
