@@ -225,6 +225,9 @@ struct IcmpPlanner::Impl {
   // over the lane's edge while standing still can and should stay put rather than cross in
   // front of a vehicle; the oncoming car passes it with its lateral clearance.
   static constexpr double kCommitDepthM = 0.3;
+  // [m] a footprint this close to the band a vehicle sweeps is in its way (a driver stops for a
+  // car this close to its side; design.md, "Braking for a car in the lane")
+  static constexpr double kInWayM = 0.3;
   bool InsideLane(const VehicleState& ego, double depth) const {
     const Extent e = FootprintExtent(ego.pose(), vehicle.box(), vehicle.rear_overhang_m);
     if (e.y_hi <= -x.box_half()) return false;
@@ -1113,18 +1116,25 @@ struct IcmpPlanner::Impl {
     bool threatened = false;
     constexpr double kGap = 0.3;  // [m] the footprint waits this far short of the lane's zone
     const Extent e = FootprintExtent(c.snap.ego.pose(), vehicle.box(), vehicle.rear_overhang_m);
-    const double w = x.params().lane_width_m;
+    // in the way of a vehicle: within the band it sweeps, widened by kInWayM, where its driver
+    // has to stop for the ego; outside it the vehicle passes, and the ego stays there if it comes
+    const auto in_way = [&](std::size_t l, double width) {
+      const double cx = x.oncoming_lanes()[l].center_x, half = width / 2.0 + kInWayM;
+      return e.x_lo <= cx + half && e.x_hi >= cx - half;
+    };
     for (std::size_t l = 0; l < lanes.size(); ++l) {
-      // lanes the footprint is not yet kCommitDepthM into: one waiting at or a little past a
-      // lane's edge leaves its vehicles room to pass, and stays there if they come
-      const bool entered = e.x_lo < x.oncoming_lanes()[l].center_x + w / 2.0 - kCommitDepthM;
-      if (!lanes[l].crosses || c.cleared[l] || entered) continue;
+      // the lanes ahead: not yet in the way of a car of the ego's width there
+      if (!lanes[l].crosses || c.cleared[l] || in_way(l, vehicle.width_m)) continue;
       next_in = std::min(next_in, lanes[l].ego_in);
+    }
+    for (std::size_t l = 0; l < lanes.size(); ++l) {
+      if (!lanes[l].crosses || c.cleared[l]) continue;
       const double t_in = along.TimeAtStation(lanes[l].ego_in);
       const double t_out = along.TimeAtStation(lanes[l].ego_out);
       for (const int i : c.relevant) {
         const OncomingObservation& v = c.snap.vehicles[i];
-        if (v.lane != static_cast<int>(l)) continue;
+        // a vehicle the ego is already in the way of stops for it: clearing its lane is the way
+        if (v.lane != static_cast<int>(l) || in_way(l, v.box.width)) continue;
         const double v_in = pred.TimeAtStation(i, lanes[l].lane_in);
         const double v_out = pred.TimeAtStation(i, lanes[l].lane_out + v.box.length);
         if (v_in < t_out + opt.t_pet_min_s && v_out + opt.t_pet_min_s > t_in) threatened = true;

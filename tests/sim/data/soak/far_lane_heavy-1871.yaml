@@ -1,9 +1,9 @@
 # Soak finding (assets/studies/soak.yaml, run far_lane_heavy-1871-icmp, build edfe2db): the ego
 # stood in lane 0 with its nose a few centimetres into lane 1's zone; the hold before the next lane
 # counted lane 1 as entered and the ego went on into it ahead of a vehicle at 11.6 m/s (58.3 s).
-# Fixed in the ICMP: a lane counts as entered from kCommitDepthM (0.3 m) deep, and a vehicle in it
-# passes a shallower nose. At 1 629 veh/h the ego then waits there until the run ends at 60 s:
-# a timeout, no collision.
+# Fixed in the ICMP: a lane counts as entered once the footprint is in the way of its vehicles
+# (within their width + 0.3 m of their path); a vehicle passes a nose that shallow. At 1 629 veh/h
+# the ego then waits there until the run ends at 60 s: a timeout, no collision.
 # expect: timeout
 name: far_lane_heavy-1871
 seed: 1663395646
