@@ -1141,7 +1141,14 @@ struct IcmpPlanner::Impl {
       }
     }
     if (!threatened || !std::isfinite(next_in)) return std::nullopt;
-    const double dist = std::max(next_in - kGap - s0, 0.05);
+    return StopWithin(c, path, s0, std::max(next_in - kGap - s0, 0.05));
+  }
+
+  // A stop `dist` metres ahead along `path` from station s0 (comfortably, else at the car's
+  // deceleration, else the shortest smooth stop, which may run a few centimetres further);
+  // standing where it is when the car practically stands; nullopt when the car cannot stop.
+  std::optional<Trajectory> StopWithin(const Cycle& c, const Path& path, double s0,
+                                       double dist) const {
     const CurvatureTable curv = CurvatureTable::FromPath(path, s0, s0 + dist + 1.0);
     const double v0 = std::max(c.snap.ego.speed, 0.0);
     SpeedPlanResult stop;
@@ -1150,8 +1157,8 @@ struct IcmpPlanner::Impl {
       if (stop.status == SpeedStatus::kOk) break;
     }
     if (stop.status != SpeedStatus::kOk && v0 >= 0.1) {
-      // too close to stop short of the lane: the shortest smooth stop, which may end inside its
-      // zone's edge (PlanStop's), beats driving on into the lane ahead of the vehicle
+      // too close for either: the shortest smooth stop (PlanStop's), which may end a little
+      // further, beats driving on into a lane ahead of its vehicle or into a standing one
       if (std::optional<SpeedPlan> shortest = ShortestStop(v0, c.a0, dist, path, s0)) {
         return Rebased(*shortest, path, s0, c.snap.t);
       }
@@ -1176,6 +1183,30 @@ struct IcmpPlanner::Impl {
           PlanComfortableStop(v0, Bound(a0, hard.a_min, hard.a_max), d,
                               CurvatureTable::FromPath(path, s0, s0 + d + 1.0), hard);
       if (shortest.status == SpeedStatus::kOk) return std::move(shortest.plan);
+    }
+    return std::nullopt;
+  }
+
+  // Continuing along `along` would drive the footprint into a vehicle that stands now (below
+  // 0.5 m/s), held where it stands (a driver stopped in the ego's path, most often for the ego
+  // itself): a stop 0.5 m short of the first such contact, if the car can make it.
+  std::optional<Trajectory> StopForStandingVehicle(const Cycle& c, const Trajectory& along) const {
+    if (along.empty()) return std::nullopt;
+    std::vector<OrientedBox> standing;
+    for (const OncomingObservation& v : c.snap.vehicles) {
+      if (v.state.speed < 0.5) standing.push_back(FootprintBox(v.state, v.box));
+    }
+    if (standing.empty()) return std::nullopt;
+    const VehicleBox box = vehicle.box();
+    for (const TrajectoryPoint& p : along.points) {
+      const OrientedBox ego{p.position + Heading(p.yaw) * vehicle.center_offset_m(), p.yaw,
+                            box.length, box.width};
+      for (const OrientedBox& b : standing) {
+        if (TimeToCollision(ego, Vec2{}, b, Vec2{}, 0.0, 0.1) == 0.0) {
+          const double s0 = along.path.Project(c.snap.ego.position).s;
+          return StopWithin(c, along.path, s0, std::max(p.s - 0.5 - s0, 0.05));
+        }
+      }
     }
     return std::nullopt;
   }
@@ -1445,6 +1476,15 @@ struct IcmpPlanner::Impl {
       } else if (!clear.feasible && last_go && !last_plan.empty()) {
         clear.feasible = true;
         clear.trajectory = last_plan;
+      }
+    }
+    if (clear.feasible && checked) {
+      if (std::optional<Trajectory> wait = StopForStandingVehicle(c, clear.trajectory)) {
+        r.decision = PlanDecision::kYield;
+        r.trajectory = std::move(*wait);
+        r.message = "a vehicle stands in the path: wait for it";
+        ForgetGo();
+        return;
       }
     }
     if (clear.feasible && checked && c.in_zone) {
