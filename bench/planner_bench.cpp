@@ -78,24 +78,33 @@ double ThreadCpuMs() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
+// Replays every snapshot of `recorded` through one fresh planner per scenario (the planner keeps
+// memory across cycles), calling on(snapshot, plan, CPU ms) after each cycle.
+template <class F>
+void ReplayTimed(const std::vector<Recorded>& recorded, F&& on) {
+  for (const Recorded& r : recorded) {
+    const turnlab::world::Intersection x = turnlab::sim::MakeIntersection(r.scenario);
+    auto planner = turnlab::sim::MakePlanner("icmp", r.scenario, x);
+    for (const PlanningSnapshot& s : r.snapshots) {
+      const double t0 = ThreadCpuMs();
+      const turnlab::planner::PlanResult plan = planner->Plan(s);
+      const double ms = ThreadCpuMs() - t0;
+      benchmark::DoNotOptimize(plan.trajectory.points.data());
+      on(s, plan, ms);
+    }
+  }
+}
+
 void BM_IcmpPlanningCycle(benchmark::State& state) {
   const auto& recorded = Snapshots();
   std::vector<double> times_ms;
   std::size_t vehicles = 0, cycles = 0;
   for (auto _ : state) {
-    for (const Recorded& r : recorded) {
-      const turnlab::world::Intersection x = turnlab::sim::MakeIntersection(r.scenario);
-      auto planner = turnlab::sim::MakePlanner("icmp", r.scenario, x);
-      for (const PlanningSnapshot& s : r.snapshots) {
-        const double t0 = ThreadCpuMs();
-        auto plan = planner->Plan(s);
-        const double t1 = ThreadCpuMs();
-        benchmark::DoNotOptimize(plan.trajectory.points.data());
-        times_ms.push_back(t1 - t0);
-        vehicles += s.vehicles.size();
-        ++cycles;
-      }
-    }
+    ReplayTimed(recorded, [&](const PlanningSnapshot& s, const auto&, double ms) {
+      times_ms.push_back(ms);
+      vehicles += s.vehicles.size();
+      ++cycles;
+    });
   }
   std::sort(times_ms.begin(), times_ms.end());
   auto pct = [&](double p) {
@@ -125,27 +134,19 @@ void BM_IcmpCycleCostByTraffic(benchmark::State& state) {
   const auto& recorded = DenseSnapshots();
   std::map<std::string, std::vector<double>> by;
   for (auto _ : state) {
-    for (const Recorded& r : recorded) {
-      const turnlab::world::Intersection x = turnlab::sim::MakeIntersection(r.scenario);
-      auto planner = turnlab::sim::MakePlanner("icmp", r.scenario, x);
-      for (const PlanningSnapshot& s : r.snapshots) {
-        const double t0 = ThreadCpuMs();
-        auto plan = planner->Plan(s);
-        const double ms = ThreadCpuMs() - t0;
-        benchmark::DoNotOptimize(plan.trajectory.points.data());
-        const auto tried = std::count_if(plan.candidates.begin(), plan.candidates.end(),
-                                         [](const auto& c) { return c.vehicle_id != 0; });
-        by["c" + std::to_string(tried) + "_ms"].push_back(ms);
-        if (tried == 5) {
-          const std::size_t n = s.vehicles.size();
-          by[n < 8    ? "c5_v0_7_ms"
-             : n < 12 ? "c5_v8_11_ms"
-             : n < 16 ? "c5_v12_15_ms"
-                      : "c5_v16_ms"]
-              .push_back(ms);
-        }
+    ReplayTimed(recorded, [&](const PlanningSnapshot& s, const auto& plan, double ms) {
+      const auto tried = std::count_if(plan.candidates.begin(), plan.candidates.end(),
+                                       [](const auto& c) { return c.vehicle_id != 0; });
+      by["c" + std::to_string(tried) + "_ms"].push_back(ms);
+      if (tried == 5) {
+        const std::size_t n = s.vehicles.size();
+        by[n < 8    ? "c5_v0_7_ms"
+           : n < 12 ? "c5_v8_11_ms"
+           : n < 16 ? "c5_v12_15_ms"
+                    : "c5_v16_ms"]
+            .push_back(ms);
       }
-    }
+    });
   }
   for (auto& [name, ms] : by) {
     std::sort(ms.begin(), ms.end());

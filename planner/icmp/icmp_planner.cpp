@@ -1480,19 +1480,13 @@ struct IcmpPlanner::Impl {
     }
     if (clear.feasible && checked) {
       if (std::optional<Trajectory> wait = StopForStandingVehicle(c, clear.trajectory)) {
-        r.decision = PlanDecision::kYield;
-        r.trajectory = std::move(*wait);
-        r.message = "a vehicle stands in the path: wait for it";
-        ForgetGo();
+        Yield(r, std::move(*wait), "a vehicle stands in the path: wait for it");
         return;
       }
     }
     if (clear.feasible && checked && c.in_zone) {
       if (std::optional<Trajectory> hold = HoldBeforeNextLane(c, clear.trajectory)) {
-        r.decision = PlanDecision::kYield;
-        r.trajectory = std::move(*hold);
-        r.message = "inside a conflict zone: hold before the next lane";
-        ForgetGo();
+        Yield(r, std::move(*hold), "inside a conflict zone: hold before the next lane");
         return;
       }
     }
@@ -1504,10 +1498,16 @@ struct IcmpPlanner::Impl {
                             : "too close to stop before the conflict zone: continue and clear";
       return;
     }
-    r.decision = PlanDecision::kYield;
-    r.trajectory = std::move(stop.trajectory);
     for (const int i : c.tried) r.predicted_preempt.push_back(c.snap.vehicles[i].id);
-    r.message = stop.feasible ? "yield: no feasible candidate" : "yield: emergency stop";
+    Yield(r, std::move(stop.trajectory),
+          stop.feasible ? "yield: no feasible candidate" : "yield: emergency stop");
+  }
+
+  // A YIELD with `trajectory`: no GO is kept.
+  void Yield(PlanResult& r, Trajectory trajectory, std::string message) {
+    r.decision = PlanDecision::kYield;
+    r.trajectory = std::move(trajectory);
+    r.message = std::move(message);
     ForgetGo();
   }
 };

@@ -148,23 +148,34 @@ TEST(DriverModel, WaitingEgoDoesNotStopTheOncomingFlow) {
   EXPECT_GT(min_speed_in_zone, 0.7 * p.idm.desired_speed_mps);
 }
 
+// A listed vehicle in lane 0, 40 m before its stop line at its desired 12 m/s, reacting in 0.5 s.
+ExplicitVehicle ListedAt40m() {
+  ExplicitVehicle e;
+  e.distance_to_stop_line_m = 40.0;
+  e.speed_mps = 12.0;
+  e.desired_speed_mps = 12.0;
+  e.reaction_time_s = 0.5;
+  return e;
+}
+
+// Traffic of `e` alone, no flow, drivers perceiving without error.
+TrafficParams Only(const ExplicitVehicle& e) {
+  TrafficParams p;
+  p.flow_rate_vph = 0.0;
+  p.driver.perception_error_sigma = 0.0;
+  p.vehicles = {e};
+  return p;
+}
+
 TEST(DriverModel, YieldingVehicleSlowsJustEnoughAndLetsTheEgoPass) {
   // A crossing ego seen at constant speed: the vehicle yields with a gentle deceleration and
   // reaches the zone only after the ego has cleared it.
   const Intersection x = MakeIntersection();
   const OncomingLane& lane = x.oncoming_lanes()[0];
-  TrafficParams p;
-  p.flow_rate_vph = 0.0;
-  p.driver.perception_error_sigma = 0.0;
-  ExplicitVehicle e;
-  e.distance_to_stop_line_m = 40.0;
-  e.speed_mps = 12.0;
-  e.desired_speed_mps = 12.0;
+  ExplicitVehicle e = ListedAt40m();
   e.threshold_h_mps2 = -0.15;
-  e.reaction_time_s = 0.5;
   e.noncompliant = 0;
-  p.vehicles = {e};
-  Traffic traffic(x, p, RandomStream(2), 30.0);
+  Traffic traffic(x, Only(e), RandomStream(2), 30.0);
   EgoHistory history;
   const double ego_speed = 5.0, dt = 0.01;
   const double ego_s0 = lane.ego_cross_s - ego_speed * 4.0;  // 4 s to the conflict point
@@ -199,17 +210,9 @@ TEST(DriverModel, YieldingVehicleSlowsJustEnoughAndLetsTheEgoPass) {
 TEST(DriverModel, ADriverBrakingForTheEgoInItsLaneStopsBeforeTheConflictZone) {
   const Intersection x = MakeIntersection();
   const OncomingLane& lane = x.oncoming_lanes()[0];
-  TrafficParams p;
-  p.flow_rate_vph = 0.0;
-  p.driver.perception_error_sigma = 0.0;
-  ExplicitVehicle e;
-  e.distance_to_stop_line_m = 40.0;
-  e.speed_mps = 12.0;
-  e.desired_speed_mps = 12.0;
-  e.reaction_time_s = 0.5;
+  ExplicitVehicle e = ListedAt40m();
   e.noncompliant = 1;  // it never yields: the ego in its lane is all that stops it
-  p.vehicles = {e};
-  Traffic traffic(x, p, RandomStream(3), 30.0);
+  Traffic traffic(x, Only(e), RandomStream(3), 30.0);
   // the ego stands 1.2 m past its entry into lane 0's zone: its nose in the vehicle's path
   const double s_ego = lane.ego_in_s + 1.2;
   const PathPoint at = x.nominal_path().At(s_ego);
