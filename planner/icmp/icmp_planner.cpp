@@ -1313,8 +1313,8 @@ struct IcmpPlanner::Impl {
   }
 
   // Step 11: once the grace time after GO has passed, the cooperating vehicle reaching P_c before
-  // the ego has cleared its lane + t_PET (at its constant-acceleration extrapolation) is a
-  // mismatch; that vehicle is then an obstacle.
+  // the ego has cleared its lane + mismatch_margin_s (at its constant-acceleration extrapolation)
+  // is a mismatch; that vehicle is then an obstacle.
   void RollingSafety(Cycle& c) const {
     if (!last_go || last_coop == 0 || c.snap.t - go_time < opt.mismatch_grace_s) return;
     const auto& lanes = x.oncoming_lanes();
@@ -1323,7 +1323,7 @@ struct IcmpPlanner::Impl {
       if (v.id != last_coop || !has_last_pc) continue;
       const double d = lanes[v.lane].StationOf(last_pc) - v.s;
       const double t_v = world::TimeToTravel(d, v.state.speed, v.state.accel, 40.0);
-      if (d > 0.0 && t_v < last_clear_j - c.snap.t + opt.t_pet_min_s) {
+      if (d > 0.0 && t_v < last_clear_j - c.snap.t + opt.mismatch_margin_s) {
         c.mismatch = true;
         c.committed[i] = true;  // count on it no longer: an obstacle
       }

@@ -129,5 +129,36 @@ TEST(IcmpSteps, WithTheGmmsTheLanesNominalCrossingIsAlwaysAConflictPoint) {
   EXPECT_TRUE(found) << r.candidates[0].conflict_points.size() << " points";
 }
 
+TEST(IcmpSteps, RollingSafetyCallsAMismatchWhenTheVehicleWouldMeetTheEgoNotWhenItFollowsClose) {
+  // GO before a vehicle 5.5 s from lane 0, 20 m short of the hold point at 5 m/s; 1.6 s on
+  // (past the grace) it has kept its 12 m/s. At that speed it reaches P_c after the plan has
+  // the ego clear of its lane, but within t_PET,min of it: the earlier reading (margin 1 s)
+  // called that a mismatch and made an obstacle of it, the default does not (step 11)
+  for (const double margin : {0.0, 1.0}) {
+    Scene s;
+    s.options.mismatch_margin_s = margin;
+    IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+    const PlanningSnapshot first = Approach(s, 20.0, 5.0, {{0, 5.5}});
+    const PlanResult go = planner.Plan(first);
+    ASSERT_EQ(go.decision, PlanDecision::kGo) << go.message;
+    ASSERT_EQ(go.cooperating_vehicle, 1);
+    PlanningSnapshot snap = first;
+    snap.t = first.t + 1.6;
+    const TrajectoryPoint q = go.trajectory.At(snap.t);
+    snap.ego.t = snap.t;
+    snap.ego.position = q.position;
+    snap.ego.yaw = q.yaw;
+    snap.ego.speed = q.speed;
+    snap.ego.accel = q.accel;
+    OncomingObservation& v = snap.vehicles[0];
+    v.state.t = snap.t;
+    v.s += 12.0 * 1.6;
+    v.state.position = s.x.oncoming_lanes()[0].PositionAt(v.s - v.box.length / 2.0);
+    const PlanResult r = planner.Plan(snap);
+    EXPECT_EQ(r.rolling_mismatch, margin > 0.0) << r.message;
+    EXPECT_EQ(r.decision, margin > 0.0 ? PlanDecision::kYield : PlanDecision::kGo) << r.message;
+  }
+}
+
 }  // namespace
 }  // namespace turnlab::planner

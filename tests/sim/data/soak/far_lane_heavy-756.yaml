@@ -3,8 +3,11 @@
 # enters lane 0 and then holds before lane 1 for 50 s (its hold before the next lane), while gap
 # acceptance, which waits at the hold point for a gap in every lane at once, crosses at 41 s. The
 # ICMP's conservatism in dense flow, the open item of the ICMP issue (docs/results.md, Left open).
-# If a planner change makes the ICMP cross here, this line becomes 'completed'.
-# expect: timeout
+# Since 2026-12-25 the ICMP crosses here in 11.0 s, before lane 1's vehicle 11 from the first
+# cycle on: rolling safety no longer calls a mismatch when that vehicle merely keeps less than
+# t_PET,min behind the ego's clearing (planner.icmp.mismatch_margin_s 0; with 1 s, the earlier
+# reading, the run still holds in the box and crosses at 54 s).
+# expect: completed
 name: far_lane_heavy-756
 seed: 1118192919
 traffic:
