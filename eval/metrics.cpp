@@ -309,12 +309,16 @@ std::vector<int> TriedVehicles(const planner::PlanResult& r) {
   };
   for (const auto& c : r.candidates) add(c.vehicle_id);
   add(r.cooperating_vehicle);
+  for (const int id : r.also_yielding) add(id);
   for (const int id : r.predicted_preempt) add(id);
   return ids;
 }
 
 std::string Predicted(const planner::PlanResult& r, int id) {
   if (id == r.cooperating_vehicle) return "yield";
+  if (std::find(r.also_yielding.begin(), r.also_yielding.end(), id) != r.also_yielding.end()) {
+    return "yield";
+  }
   if (std::find(r.predicted_preempt.begin(), r.predicted_preempt.end(), id) !=
       r.predicted_preempt.end()) {
     return "preempt";

@@ -161,10 +161,12 @@ std::string PlansJsonl(const RunLog& log) {
     j["t"] = p.t;
     j["decision"] = std::string(planner::ToString(r.decision));
     j["cooperating_vehicle"] = r.cooperating_vehicle;
+    j["also_yielding"] = r.also_yielding;
     j["predicted_preempt"] = r.predicted_preempt;
     // the predicted reaction of every vehicle the cycle counted on or gave way to
     Json reactions = Json::object();
     if (r.cooperating_vehicle != 0) reactions[std::to_string(r.cooperating_vehicle)] = "yield";
+    for (const int id : r.also_yielding) reactions[std::to_string(id)] = "yield";
     for (const int id : r.predicted_preempt) reactions[std::to_string(id)] = "preempt";
     j["predicted_reactions"] = reactions;
     j["rolling_mismatch"] = r.rolling_mismatch;

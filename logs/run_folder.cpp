@@ -328,6 +328,9 @@ void ReadPlans(const fs::path& path, RunLog& log) {
       r.decision = decision == "go" ? planner::PlanDecision::kGo : planner::PlanDecision::kYield;
       r.cooperating_vehicle = j.at("cooperating_vehicle").get<int>();
       r.predicted_preempt = j.at("predicted_preempt").get<std::vector<int>>();
+      if (j.contains("also_yielding")) {  // absent in logs written before 2026-12-25
+        r.also_yielding = j.at("also_yielding").get<std::vector<int>>();
+      }
       r.rolling_mismatch = j.at("rolling_mismatch").get<bool>();
       r.solve_time_ms = j.at("solve_time_ms").get<double>();
       r.message = j.at("message").get<std::string>();

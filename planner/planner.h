@@ -58,9 +58,10 @@ struct PlanResult {
   PlanDecision decision = PlanDecision::kYield;
   Trajectory trajectory;               // from t_0, absolute times
   int cooperating_vehicle = 0;         // id of the vehicle predicted to yield (0: none)
+  std::vector<int> also_yielding;      // ids of other vehicles predicted to yield in the same plan
   std::vector<int> predicted_preempt;  // ids predicted to go first
   std::vector<CandidateRecord> candidates;
-  bool rolling_mismatch = false;     // the cooperating vehicle did not react as predicted
+  bool rolling_mismatch = false;     // a cooperating vehicle did not react as predicted
   double solve_time_ms = 0.0;        // [ms] wall time of this cycle (filled by the caller)
   std::vector<StepTime> step_times;  // [ms] per step of the cycle, in the order they ran
   std::string message;

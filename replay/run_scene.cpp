@@ -253,7 +253,11 @@ render::FrameScene Frame(const RunLog& log, double t, const world::Intersection&
         if (d->decision == world::Decision::kYield) v.role = render::VehicleRole::kYielding;
         if (d->decision == world::Decision::kPreempt) v.role = render::VehicleRole::kPreempting;
       }
-      if (r0.id == coop) v.role = render::VehicleRole::kCooperating;
+      if (r0.id == coop ||
+          (plan != nullptr && std::find(plan->also_yielding.begin(), plan->also_yielding.end(),
+                                        r0.id) != plan->also_yielding.end())) {
+        v.role = render::VehicleRole::kCooperating;
+      }
       f.vehicles.push_back(v);
     }
   }
@@ -278,6 +282,9 @@ render::FrameScene Frame(const RunLog& log, double t, const world::Intersection&
     if (coop_driver != nullptr && std::isfinite(coop_driver->a_c)) {
       f.hud.a_c = coop_driver->a_c;
       f.hud.threshold_h = log.scenario.planner.icmp.threshold_h_mps2;
+    }
+    if (!plan->also_yielding.empty()) {
+      f.hud.lines.push_back("also predicted to yield: " + Ids(plan->also_yielding));
     }
     if (!plan->predicted_preempt.empty()) {
       f.hud.lines.push_back("predicted to go first: " + Ids(plan->predicted_preempt));

@@ -36,6 +36,16 @@ struct LaneCrossing {
   bool crosses = false;
   double ego_in = kInf, ego_out = -kInf;    // [m] path stations (reference point)
   double lane_in = kInf, lane_out = -kInf;  // [m] lane stations of the overlapped stretch
+  // where the reference point crosses the lane's centreline: path station and lane station
+  double ego_centre = kInf, lane_centre = kInf;  // [m]
+};
+
+// A vehicle a GO plan counts on to yield, as rolling safety (step 11) watches it: it should not
+// reach `pc` (where the ego's path crosses its lane) before the ego has cleared its lane.
+struct Cooperator {
+  int id = 0;
+  Vec2 pc;
+  double t_clear = 0.0;  // [s, absolute] the plan has the ego clear of the vehicle's lane
 };
 
 // Footprint x/y range of the ego at a pose.
@@ -117,7 +127,8 @@ struct IcmpPlanner::Impl {
   Vec2 last_pc;
   bool has_last_pc = false;
   double last_clear_j = 0.0;  // [s] when the last GO plan clears the cooperating vehicle's lane
-  StationTracker station;     // the ego station on the nominal path, cycle after cycle
+  std::vector<Cooperator> last_also;  // the last GO's other vehicles predicted to yield
+  StationTracker station;             // the ego station on the nominal path, cycle after cycle
 
   Impl(const world::Intersection& intersection, const vehicles::VehicleParams& vp,
        const vehicles::ControllerParams& cp, const IcmpOptions& o, ConflictModels m)
@@ -196,6 +207,10 @@ struct IcmpPlanner::Impl {
         if (e.x_hi < lo || e.x_lo > hi) continue;
         LaneCrossing& c = out[l];
         c.crosses = true;
+        if (!std::isfinite(c.ego_centre) && p.position.x <= lanes[l].center_x) {
+          c.ego_centre = s;
+          c.lane_centre = lanes[l].StationOf(p.position);
+        }
         c.ego_in = std::min(c.ego_in, s);
         c.ego_out = std::max(c.ego_out, s + kSweepStep);
         c.lane_in = std::min(c.lane_in, lanes[l].StationOf({lanes[l].center_x, e.y_hi}));
@@ -401,7 +416,8 @@ struct IcmpPlanner::Impl {
     double cost = kInf;
     Vec2 pc;
     double t_e = 0.0, t_p = kInf, t_f = 0.0, a_c = 0.0;
-    double t_clear_j = 0.0;  // [s, absolute] the plan has the ego clear of j's lane
+    double t_clear_j = 0.0;        // [s, absolute] the plan has the ego clear of j's lane
+    std::vector<Cooperator> also;  // later vehicles the plan counts on to yield too (kMulti)
     std::vector<Vec2> points;
     Rejection rejection;
   };
@@ -781,12 +797,14 @@ struct IcmpPlanner::Impl {
     PointOption& o = w.options[s.k];
     if (!s.to_d) RepairArrival(c, w, o, s.r);
     std::optional<Trajectory> traj;
+    std::vector<int> also;
     for (int repair = 0;; ++repair) {
       traj = s.to_d ? Sampled(c, o, *s.to_d) : WithExit(c, o, s.r, w.first);
       if (!traj) return false;
       Rejection why;
+      also.clear();
       if (!w.frame.clearing) {
-        why = CheckOrder(c.snap, w.pred, *traj, *o.lanes, w.frame, c.cleared);
+        why = CheckOrder(c.snap, w.pred, *traj, *o.lanes, w.frame, c.cleared, &also);
       }
       if (!why.rejected()) why = CheckDrivable(*traj);
       // clearing, the quintic goes without the TTC check (it must leave the lane); the whole
@@ -810,6 +828,7 @@ struct IcmpPlanner::Impl {
       const LaneCrossing& cj = (*o.lanes)[c.snap.vehicles[j].lane];
       out.t_clear_j = cj.crosses ? traj->TimeAtStation(cj.ego_out) : c.snap.t;
     }
+    out.also = Cooperators(c.snap, *traj, *o.lanes, also);
     out.trajectory = std::move(*traj);
     out.cost = s.r.cost;
     out.pc = w.pcs[s.k];
@@ -933,18 +952,53 @@ struct IcmpPlanner::Impl {
       const LaneCrossing& c = (*o.lanes)[w.lane];
       if (w.lane == j_lane || !c.crosses || cleared[w.lane]) continue;
       const double t_arrive = std::max(c.lane_in - w.s, 0.0) / std::max(w.state.speed, 0.1);
-      const double t_out = r.t_e + std::max(c.ego_out - lp, 0.0) / std::max(r.v_end, 0.5);
+      const double v_end = std::max(r.v_end, 0.5);
+      const double t_out = r.t_e + std::max(c.ego_out - lp, 0.0) / v_end;
+      if (t_out + opt.t_pet_min_s <= t_arrive) continue;
+      if (CanYieldToo(snap, wi, c, r.t_e + (std::min(c.ego_centre, c.ego_out) - lp) / v_end)) {
+        continue;
+      }
       early = std::max(early, t_out + opt.t_pet_min_s - t_arrive);
     }
     return early;
   }
 
+  // Multi-vehicle cooperation (step 10, cooperation: multi): later vehicle k, in another lane than
+  // j's, may yield too when the ego passes its lane's centreline at `t_centre` [s from t_0]
+  // before T_p of k there (eqs. 4-5 with the planning margin, as for j).
+  bool CanYieldToo(const PlanningSnapshot& snap, int k, const LaneCrossing& lc,
+                   double t_centre) const {
+    if (opt.cooperation != Cooperation::kMulti || !std::isfinite(lc.lane_centre)) return false;
+    const OncomingObservation& v = snap.vehicles[k];
+    const double d = lc.lane_centre - v.s;
+    if (d <= 0.0) return false;
+    return t_centre < CooperationTimeRange(d, std::max(v.state.speed, 0.0),
+                                           opt.threshold_h_mps2 + opt.planning_margin_mps2, kInf);
+  }
+
+  // The later vehicles `also` (indices) that `traj` counts on to yield, as rolling safety
+  // watches them.
+  std::vector<Cooperator> Cooperators(const PlanningSnapshot& snap, const Trajectory& traj,
+                                      const std::vector<LaneCrossing>& lanes,
+                                      const std::vector<int>& also) const {
+    std::vector<Cooperator> out;
+    for (const int k : also) {
+      const OncomingObservation& v = snap.vehicles[k];
+      const LaneCrossing& lc = lanes[v.lane];
+      out.push_back({v.id, x.oncoming_lanes()[v.lane].PositionAt(lc.lane_centre),
+                     traj.TimeAtStation(lc.ego_out)});
+    }
+    return out;
+  }
+
   // Step 2 on the whole plan: obstacles clear each lane t_PET before the ego enters it; the later
   // vehicles in lanes other than j's arrive (at their free speed) t_PET after the ego has left
-  // it; j and those behind it are covered by T_p and the TTC check.
+  // it, or, with cooperation: multi, yield too (CanYieldToo; collected in `also`); j and those
+  // behind it are covered by T_p and the TTC check.
   Rejection CheckOrder(const PlanningSnapshot& snap, const TrafficPrediction& pred,
                        const Trajectory& traj, const std::vector<LaneCrossing>& lanes,
-                       const CandidateFrame& f, const std::vector<bool>& cleared) const {
+                       const CandidateFrame& f, const std::vector<bool>& cleared,
+                       std::vector<int>* also) const {
     for (const int oi : f.obstacles) {
       const OncomingObservation& o = snap.vehicles[oi];
       const LaneCrossing& c = lanes[o.lane];
@@ -966,6 +1020,11 @@ struct IcmpPlanner::Impl {
       const double t_arrive = snap.t + std::max(c.lane_in - w.s, 0.0) / v;
       const double t_out = traj.TimeAtStation(c.ego_out);
       if (t_out + opt.t_pet_min_s > t_arrive) {
+        const double t_centre = traj.TimeAtStation(std::min(c.ego_centre, c.ego_out)) - snap.t;
+        if (CanYieldToo(snap, wi, c, t_centre)) {
+          also->push_back(wi);
+          continue;
+        }
         return {PlanStep::kOrder, RejectReason::kPetToLaterVehicle, w.id, w.lane, t_out - snap.t,
                 t_arrive - snap.t};
       }
@@ -1226,6 +1285,7 @@ struct IcmpPlanner::Impl {
     last_go = false;
     last_coop = 0;
     has_last_pc = false;
+    last_also.clear();
   }
 
   // Standing at station s of `path` for 3 s from t.
@@ -1312,20 +1372,25 @@ struct IcmpPlanner::Impl {
     }
   }
 
-  // Step 11: once the grace time after GO has passed, the cooperating vehicle reaching P_c before
-  // the ego has cleared its lane + mismatch_margin_s (at its constant-acceleration extrapolation)
-  // is a mismatch; that vehicle is then an obstacle.
+  // Step 11: once the grace time after GO has passed, a vehicle the plan counts on to yield (j,
+  // and with cooperation: multi the others) reaching its conflict point before the ego has
+  // cleared its lane + mismatch_margin_s (at its constant-acceleration extrapolation) is a
+  // mismatch; that vehicle is then an obstacle.
   void RollingSafety(Cycle& c) const {
-    if (!last_go || last_coop == 0 || c.snap.t - go_time < opt.mismatch_grace_s) return;
+    if (!last_go || c.snap.t - go_time < opt.mismatch_grace_s) return;
+    std::vector<Cooperator> watched = last_also;
+    if (last_coop != 0 && has_last_pc) watched.push_back({last_coop, last_pc, last_clear_j});
     const auto& lanes = x.oncoming_lanes();
     for (const int i : c.relevant) {
       const OncomingObservation& v = c.snap.vehicles[i];
-      if (v.id != last_coop || !has_last_pc) continue;
-      const double d = lanes[v.lane].StationOf(last_pc) - v.s;
-      const double t_v = world::TimeToTravel(d, v.state.speed, v.state.accel, 40.0);
-      if (d > 0.0 && t_v < last_clear_j - c.snap.t + opt.mismatch_margin_s) {
-        c.mismatch = true;
-        c.committed[i] = true;  // count on it no longer: an obstacle
+      for (const Cooperator& k : watched) {
+        if (v.id != k.id) continue;
+        const double d = lanes[v.lane].StationOf(k.pc) - v.s;
+        const double t_v = world::TimeToTravel(d, v.state.speed, v.state.accel, 40.0);
+        if (d > 0.0 && t_v < k.t_clear - c.snap.t + opt.mismatch_margin_s) {
+          c.mismatch = true;
+          c.committed[i] = true;  // count on it no longer: an obstacle
+        }
       }
     }
   }
@@ -1414,12 +1479,14 @@ struct IcmpPlanner::Impl {
     Trajectory rest = last_plan;
     std::erase_if(rest.points, [&](const TrajectoryPoint& p) { return p.t < c.snap.t - 1e-9; });
     const auto crossings = Sweep(rest.path, rest.points.empty() ? 0.0 : rest.points[0].s);
+    std::vector<int> also;
     if (rest.points.size() <= 2 ||
-        CheckOrder(c.snap, pred, rest, crossings, f, c.cleared).rejected() ||
+        CheckOrder(c.snap, pred, rest, crossings, f, c.cleared, &also).rejected() ||
         CheckTtc(c.snap, pred, rest).rejected()) {
       return;
     }
     c.chosen.feasible = true;
+    c.chosen.also = Cooperators(c.snap, rest, crossings, also);
     c.chosen.trajectory = std::move(rest);
     c.chosen.pc = last_pc;
     c.chosen.t_clear_j = last_clear_j;
@@ -1441,6 +1508,7 @@ struct IcmpPlanner::Impl {
       r.decision = PlanDecision::kGo;
       r.trajectory = c.chosen.trajectory;
       r.cooperating_vehicle = c.chosen_index >= 0 ? c.snap.vehicles[c.chosen_index].id : 0;
+      for (const Cooperator& k : c.chosen.also) r.also_yielding.push_back(k.id);
       for (const int i : c.tried) r.predicted_preempt.push_back(c.snap.vehicles[i].id);
       if (r.message.empty()) {
         r.message = c.chosen_index >= 0
@@ -1453,6 +1521,7 @@ struct IcmpPlanner::Impl {
       last_pc = c.chosen.pc;
       has_last_pc = c.chosen_index >= 0;
       last_clear_j = c.chosen.t_clear_j;
+      last_also = c.chosen.also;
       return;
     }
     StopPlan stop = PlanStop(c.snap, c.a0);
@@ -1494,6 +1563,7 @@ struct IcmpPlanner::Impl {
       r.decision = PlanDecision::kGo;
       r.trajectory = std::move(clear.trajectory);
       r.cooperating_vehicle = last_coop;
+      for (const Cooperator& k : last_also) r.also_yielding.push_back(k.id);
       r.message = c.in_zone ? "inside a conflict zone: continue and clear"
                             : "too close to stop before the conflict zone: continue and clear";
       return;

@@ -49,6 +49,13 @@ enum class SpeedToD { kRamp, kComfort };
 /// plan's path (never a stop in a lane, never a stale timing).
 enum class Clearing { kUnchecked, kChecked };
 
+/// Who may yield in one plan (step 10). kSingle: the cooperating vehicle j only; every other
+/// vehicle goes first (obstacle) or finds the ego gone at its current speed (later vehicle).
+/// kMulti: a later vehicle in another lane that the plan does not outrun by t_PET,min may yield
+/// too, when the ego passes its lane's crossing within that vehicle's own T_p (eqs. 4-5); it is
+/// then predicted to yield, logged and scored like j.
+enum class Cooperation { kSingle, kMulti };
+
 struct IcmpOptions {
   // cooperation criteria (§3.3, §4.2)
   double threshold_h_mps2 = -0.15;         // H [m/s^2]
@@ -61,6 +68,7 @@ struct IcmpOptions {
   PathTangent path_tangent = PathTangent::kTurn;
   SpeedToD speed_to_d = SpeedToD::kComfort;
   Clearing clearing = Clearing::kChecked;
+  Cooperation cooperation = Cooperation::kMulti;
   std::string models;       // folder of leading.yaml and following.yaml; empty: the shipped models
   int conflict_points = 8;  // K per candidate (mean, quantiles, last P_c)
   double crossing_band_m = 4.0;  // P_c within this of the nominal crossing along the lane
@@ -152,6 +160,14 @@ struct IcmpOptions {
                           Range::Any(),
                           {"unchecked", "checked"}},
                 clearing);
+    VisitChoice(v,
+                FieldInfo{"cooperation",
+                          "",
+                          "single: one cooperating vehicle per plan; multi: later vehicles in "
+                          "other lanes may yield too, each within its own T_p",
+                          Range::Any(),
+                          {"single", "multi"}},
+                cooperation);
     v(FieldInfo{"models", "",
                 "folder with the conflict-point models leading.yaml and following.yaml (turnlab "
                 "gmm fit), relative to the scenario file; empty: the shipped models"},

@@ -330,6 +330,32 @@ TEST(Metrics, PredictionWithoutCrossingIsTakenAtEachDriversCommitment) {
   EXPECT_EQ(m.pred.fp + m.pred.fn, 0);
 }
 
+TEST(Metrics, AVehicleAlsoPredictedToYieldIsScoredAsAYieldPrediction) {
+  // multi-vehicle cooperation: the cycle counts on 7 and, in the same plan, on 9 to yield
+  RunLog log;
+  log.status = RunStatus::kTimeout;
+  log.end_time = 5.0;
+  AddEgoLine(log, -20.0, 0.0, 5.0);
+  for (int k = 0; k <= 50; ++k) {
+    PlanRecord p;
+    p.t = 0.1 * k;
+    if (k == 20) {
+      p.result.candidates = {Candidate(7)};
+      p.result.cooperating_vehicle = 7;
+      p.result.also_yielding = {9};
+    }
+    log.plans.push_back(p);
+  }
+  log.drivers = {Driver(7, world::Decision::kYield, 2.05),
+                 Driver(9, world::Decision::kPreempt, 2.05)};
+  const RunMetrics m = ComputeMetrics(log);
+  ASSERT_EQ(m.predictions.size(), 2u);
+  for (const auto& r : m.predictions) EXPECT_EQ(r.predicted, "yield") << r.vehicle_id;
+  EXPECT_EQ(m.pred.tn, 1);  // 7 yielded as predicted
+  EXPECT_EQ(m.pred.fn, 1);  // 9 went first
+  EXPECT_EQ(m.pred.tp + m.pred.fp, 0);
+}
+
 TEST(Metrics, CollisionAndPlannerTimesAreCounted) {
   RunLog log = CrossingLog();
   log.status = RunStatus::kCollision;

@@ -179,6 +179,7 @@ TEST_F(RunFolderTest, ReadBackHasEveryRecord) {
   for (std::size_t i = 0; i < back.plans.size(); ++i) {
     EXPECT_EQ(back.plans[i].result.cooperating_vehicle, log_->plans[i].result.cooperating_vehicle);
     EXPECT_EQ(back.plans[i].result.predicted_preempt, log_->plans[i].result.predicted_preempt);
+    EXPECT_EQ(back.plans[i].result.also_yielding, log_->plans[i].result.also_yielding);
     EXPECT_EQ(back.plans[i].result.candidates.size(), log_->plans[i].result.candidates.size());
     EXPECT_EQ(back.plans[i].result.solve_time_ms, log_->plans[i].result.solve_time_ms);
   }

@@ -129,6 +129,31 @@ TEST(IcmpSteps, WithTheGmmsTheLanesNominalCrossingIsAlwaysAConflictPoint) {
   EXPECT_TRUE(found) << r.candidates[0].conflict_points.size() << " points";
 }
 
+TEST(IcmpSteps, AGapThatNeedsTwoVehiclesToYieldIsPlannedWithBothAsCooperating) {
+  // 10 m short of the hold point at 5 m/s: a vehicle 4.5 s from lane 0 and one 5.5 s from lane 2.
+  // Going before the first leaves the far lane less than t_PET,min before the second arrives at
+  // its current speed, but passes its crossing within its own T_p: one cooperating vehicle per
+  // plan yields, two go (design.md, ICMP step 10)
+  Scene single;
+  single.options.cooperation = Cooperation::kSingle;
+  const Scene multi;
+  IcmpPlanner one(single.x, single.vehicle, single.controller, single.options, ConflictModels{});
+  IcmpPlanner two(multi.x, multi.vehicle, multi.controller, multi.options, ConflictModels{});
+  const PlanResult r1 = one.Plan(Approach(single, 10.0, 5.0, {{0, 4.5}, {2, 5.5}}));
+  const PlanResult r2 = two.Plan(Approach(multi, 10.0, 5.0, {{0, 4.5}, {2, 5.5}}));
+
+  EXPECT_EQ(r1.decision, PlanDecision::kYield);
+  ASSERT_FALSE(r1.candidates.empty());
+  EXPECT_EQ(r1.candidates[0].rejection.reason, RejectReason::kPetToLaterVehicle)
+      << r1.candidates[0].reason;
+  EXPECT_EQ(r1.candidates[0].rejection.vehicle, 2);
+
+  EXPECT_EQ(r2.decision, PlanDecision::kGo) << r2.message;
+  EXPECT_EQ(r2.cooperating_vehicle, 1);
+  EXPECT_EQ(r2.also_yielding, std::vector<int>{2});
+  EXPECT_TRUE(r2.predicted_preempt.empty());
+}
+
 TEST(IcmpSteps, RollingSafetyCallsAMismatchWhenTheVehicleWouldMeetTheEgoNotWhenItFollowsClose) {
   // GO before a vehicle 5.5 s from lane 0, 20 m short of the hold point at 5 m/s; 1.6 s on
   // (past the grace) it has kept its 12 m/s. At that speed it reaches P_c after the plan has
