@@ -15,7 +15,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPiece = 0.1;          // [s] constant-jerk pieces
 constexpr double kEnvelopeDs = 0.25;    // [m] station grid of the envelope
 constexpr double kLateralShare = 0.95;  // f_lat: the envelope keeps 5 % of a_lat,max in hand
-constexpr double kBrakeShare = 0.75;    // f_brake: braking ahead of a curve at 75 % of |a_min|
 constexpr double kAccelShare = 0.9;     // acceleration toward the envelope at most 90 % of a_max
 constexpr double kJerkShare = 0.5;      // jerk at most half the bounds (eq. 16.a weighs jerk^2)
 constexpr double kMaxDuration = 120;    // [s] a plan longer than this is not a crossing
@@ -31,11 +30,11 @@ double SquareIntegral(double c0, double c1, double c2, double T) {
 
 SpeedPlanResult PlanComfortProfile(double v0, double a0, double length,
                                    const CurvatureTable& curvature, double v_free,
-                                   const SpeedLimits& lim) {
+                                   const SpeedLimits& lim, double brake_share) {
   SpeedPlanResult res;
   if (!std::isfinite(v0) || !std::isfinite(a0) || !std::isfinite(length) || v0 < 0.0 ||
-      length <= 0.0 || !(v_free > 0.0)) {
-    res.message = "invalid input: needs v0 >= 0, length > 0, v_free > 0";
+      length <= 0.0 || !(v_free > 0.0) || !(brake_share > 0.0 && brake_share <= 1.0)) {
+    res.message = "invalid input: needs v0 >= 0, length > 0, v_free > 0, brake share in (0, 1]";
     res.check.worst = SpeedConstraint::kInput;
     return res;
   }
@@ -43,7 +42,7 @@ SpeedPlanResult PlanComfortProfile(double v0, double a0, double length,
   // the curvature limit v_lim and the envelope: ahead of each drop of v_lim, the comfortable
   // brake that reaches it with the brake released (-b, then back to 0 at the jerk share), so
   // the car meets a curve at its speed instead of still braking into it
-  const double b = kBrakeShare * -lim.a_min;
+  const double b = brake_share * -lim.a_min;
   const double j_up = kJerkShare * lim.jerk_max, j_down = -kJerkShare * lim.jerk_min;
   const int n = std::max(1, static_cast<int>(std::ceil(length / kEnvelopeDs)));
   const double ds = length / n;

@@ -263,9 +263,10 @@ struct IcmpPlanner::Impl {
     Rejection rejection;  // why no path was found
     // the comfortable profile along the whole path from the ego's state (speed_to_d: comfort):
     // it depends on the path and the ego only, so the candidates of a cycle share it; built on
-    // first use (a path whose time window is empty never needs it)
-    mutable std::optional<SpeedPlan> comfort;
-    mutable bool comfort_built = false;
+    // first use (a path whose time window is empty never needs it); one braking firmly ahead of
+    // curves, one legibly for plans that count on a yield (BrakeShare)
+    mutable std::array<std::optional<SpeedPlan>, 2> comfort;
+    mutable std::array<bool, 2> comfort_built{};
   };
   // paths and their lane crossings of this cycle, by conflict point [cm]
   std::map<std::pair<long, long>, std::pair<BuiltPath, std::vector<LaneCrossing>>> path_cache;
@@ -705,11 +706,14 @@ struct IcmpPlanner::Impl {
         continue;
       }
       if (opt.speed_to_d == SpeedToD::kComfort) {
-        if (!o.path->comfort_built) {
-          o.path->comfort = ComfortAlong(c, *o.path);
-          o.path->comfort_built = true;
+        const std::size_t legible = w.frame.j >= 0 ? 1 : 0;
+        if (!o.path->comfort_built[legible]) {
+          o.path->comfort[legible] = ComfortAlong(c, *o.path, BrakeShare(w.frame));
+          o.path->comfort_built[legible] = true;
         }
-        if (auto whole = ComfortToD(k, o, w.norm)) w.solved.push_back(std::move(*whole));
+        if (auto whole = ComfortToD(k, o, o.path->comfort[legible], w.norm)) {
+          w.solved.push_back(std::move(*whole));
+        }
       }
       SpeedResult r = SolveSpeed(o.problem, w.norm, opt.speed);
       if (r.status == SpeedStatus::kOk) {
@@ -728,15 +732,24 @@ struct IcmpPlanner::Impl {
               [](const SolvedProfile& a, const SolvedProfile& b) { return a.r.cost < b.r.cost; });
   }
 
+  // How firmly the comfortable profile brakes ahead of a curve: a plan that counts on a vehicle
+  // yielding brakes at legible_brake_share of |a_min|. Drivers extrapolate the ego's observed
+  // deceleration (design.md, driver model): the profile's 2.25 m/s^2 before the turn reads as a
+  // stop short of their lane, and they stop yielding in the middle of the crossing.
+  double BrakeShare(const CandidateFrame& f) const {
+    return f.j >= 0 ? opt.legible_brake_share : kComfortBrakeShare;
+  }
+
   // The comfortable profile along the whole of `b`'s path from the ego's state; standing, it
   // sets off from rest (and may wait before it does, ComfortToD).
-  std::optional<SpeedPlan> ComfortAlong(const Cycle& c, const BuiltPath& b) const {
+  std::optional<SpeedPlan> ComfortAlong(const Cycle& c, const BuiltPath& b,
+                                        double brake_share) const {
     const SpeedLimits& lim = opt.speed.limits;
     const double v0 = std::max(c.snap.ego.speed, 0.0), a0 = Bound(c.a0, lim.a_min, lim.a_max);
     const bool standing = Standing(v0, a0);
-    SpeedPlanResult plan =
-        PlanComfortProfile(standing ? 0.0 : v0, standing ? 0.0 : a0, b.path.length(),
-                           Curvature(b.path, 0.0, b.path.length()), opt.max_speed_mps, lim);
+    SpeedPlanResult plan = PlanComfortProfile(
+        standing ? 0.0 : v0, standing ? 0.0 : a0, b.path.length(),
+        Curvature(b.path, 0.0, b.path.length()), opt.max_speed_mps, lim, brake_share);
     if (plan.status != SpeedStatus::kOk) return std::nullopt;
     return std::move(plan.plan);
   }
@@ -745,10 +758,11 @@ struct IcmpPlanner::Impl {
   // passes P_c inside the window [T_lo, T_hi] at v_c,min or faster, costed by eq. 16.a on its
   // motion up to P_c like the quintics.
   std::optional<SolvedProfile> ComfortToD(std::size_t k, const PointOption& o,
+                                          const std::optional<SpeedPlan>& comfort,
                                           const SpeedNormalisation& norm) const {
-    if (!o.path->comfort) return std::nullopt;
+    if (!comfort) return std::nullopt;
     const SpeedProblem& p = o.problem;
-    SolvedProfile s{k, {}, *o.path->comfort};
+    SolvedProfile s{k, {}, *comfort};
     double t_e = TimeAtStation(*s.to_d, p.length);
     // standing, wait for the window rather than crawl along a quintic to a late T_e
     if (t_e < p.t_lo && Standing(p.v0, p.a0)) {
@@ -799,7 +813,7 @@ struct IcmpPlanner::Impl {
     std::optional<Trajectory> traj;
     std::vector<int> also;
     for (int repair = 0;; ++repair) {
-      traj = s.to_d ? Sampled(c, o, *s.to_d) : WithExit(c, o, s.r, w.first);
+      traj = s.to_d ? Sampled(c, o, *s.to_d) : WithExit(c, o, s.r, BrakeShare(w.frame), w.first);
       if (!traj) return false;
       Rejection why;
       also.clear();
@@ -870,17 +884,18 @@ struct IcmpPlanner::Impl {
   // The quintic to P_c joined with the exit profile to D, sampled along the path; nullopt (the
   // reason kept in `first` unless it holds one) when no exit profile fits.
   std::optional<Trajectory> WithExit(const Cycle& c, const PointOption& o, const SpeedResult& r,
-                                     Rejection& first) const {
+                                     double brake_share, Rejection& first) const {
     const double lp = o.path->conflict_s;
     SpeedPlan plan;
     plan.Append(r.profile);
     const double exit_len = x.exit_line_s() > 0 ? o.path->path.length() - lp : 0.0;
     const CurvatureTable exit_curvature = Curvature(o.path->path, lp, o.path->path.length());
-    const SpeedPlanResult exit = opt.speed_to_d == SpeedToD::kComfort
-                                     ? PlanComfortProfile(r.v_end, 0.0, exit_len, exit_curvature,
-                                                          opt.max_speed_mps, opt.speed.limits)
-                                     : PlanExitSpeed(r.v_end, exit_len, opt.exit_speed_mps,
-                                                     exit_curvature, opt.speed.limits);
+    const SpeedPlanResult exit =
+        opt.speed_to_d == SpeedToD::kComfort
+            ? PlanComfortProfile(r.v_end, 0.0, exit_len, exit_curvature, opt.max_speed_mps,
+                                 opt.speed.limits, brake_share)
+            : PlanExitSpeed(r.v_end, exit_len, opt.exit_speed_mps, exit_curvature,
+                            opt.speed.limits);
     if (exit.status != SpeedStatus::kOk) {
       if (!first.rejected()) {
         first = {PlanStep::kExitSpeed, RejectReason::kExitSpeedFailed, 0, -1, kNaN, kNaN,

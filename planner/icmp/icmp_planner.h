@@ -73,21 +73,23 @@ struct IcmpOptions {
   int conflict_points = 8;  // K per candidate (mean, quantiles, last P_c)
   double crossing_band_m = 4.0;  // P_c within this of the nominal crossing along the lane
   // timing and safety
-  double t_pet_min_s = 1.0;        // least post-encroachment time to obstacles [s]
-  double ttc_min_s = 1.5;          // TTC_min of eq. 18 [s]
-  double ttc_horizon_s = 5.0;      // TTC look-ahead [s]
-  double ttc_inflate_m = 0.2;      // box inflation [m]
-  double t_max_s = 15.0;           // T_max: longest T_e [s]
-  double v_c_min_mps = 2.0;        // never crawl through a lane [m/s]
-  double max_speed_mps = 12.0;     // free speed of the comfortable profile to D [m/s]
-  double exit_speed_mps = 8.0;     // speed the ramp after P_c reaches (speed_to_d: ramp) [m/s]
-  double hold_margin_m = 0.5;      // hold short of the first conflict zone by [m]
-  double min_lead_m = 4.0;         // P_c at least this far ahead of the ego [m]
-  double exit_join_m = 10.0;       // the path joins the exit lane this far past the exit line [m]
-  double mismatch_grace_s = 1.5;   // rolling safety starts this long after GO [s]
-  double mismatch_margin_s = 0.0;  // a cooperating vehicle at P_c this soon after the ego has
-                                   // cleared its lane is a mismatch [s]
-  double replan_error_m = 0.5;     // a_0 from the previous plan while the tracking error is below
+  double t_pet_min_s = 1.0;          // least post-encroachment time to obstacles [s]
+  double ttc_min_s = 1.5;            // TTC_min of eq. 18 [s]
+  double ttc_horizon_s = 5.0;        // TTC look-ahead [s]
+  double ttc_inflate_m = 0.2;        // box inflation [m]
+  double t_max_s = 15.0;             // T_max: longest T_e [s]
+  double v_c_min_mps = 2.0;          // never crawl through a lane [m/s]
+  double max_speed_mps = 12.0;       // free speed of the comfortable profile to D [m/s]
+  double legible_brake_share = 0.4;  // counting on a yield, brake ahead of curves at this share
+                                     // of |a_min| (else 0.75)
+  double exit_speed_mps = 8.0;       // speed the ramp after P_c reaches (speed_to_d: ramp) [m/s]
+  double hold_margin_m = 0.5;        // hold short of the first conflict zone by [m]
+  double min_lead_m = 4.0;           // P_c at least this far ahead of the ego [m]
+  double exit_join_m = 10.0;         // the path joins the exit lane this far past the exit line [m]
+  double mismatch_grace_s = 1.5;     // rolling safety starts this long after GO [s]
+  double mismatch_margin_s = 0.0;    // a cooperating vehicle at P_c this soon after the ego has
+                                     // cleared its lane is a mismatch [s]
+  double replan_error_m = 0.5;       // a_0 from the previous plan while the tracking error is below
   // the COBYLA polish adds nothing measurable over the golden-section refinement here (see
   // docs/performance.md), so the loop leaves it off
   SpeedOptions speed = [] {
@@ -194,6 +196,11 @@ struct IcmpOptions {
     v(FieldInfo{"max_speed_mps", "m/s", "free speed of the comfortable profile to D",
                 Range{0.0, 40.0, true, false}},
       max_speed_mps);
+    v(FieldInfo{"legible_brake_share", "",
+                "share of |a_min| the comfortable profile brakes at ahead of a curve when the "
+                "plan counts on a vehicle yielding (0.75 otherwise)",
+                Range{0.0, 1.0, true, false}},
+      legible_brake_share);
     v(FieldInfo{"exit_speed_mps", "m/s", "speed the ramp after the conflict point reaches",
                 Range{0.0, 40.0, true, false}},
       exit_speed_mps);

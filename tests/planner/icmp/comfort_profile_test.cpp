@@ -82,6 +82,24 @@ TEST(ComfortProfile, MeetsTheCurveAtItsSpeedWithTheBrakeReleased) {
   }
 }
 
+TEST(ComfortProfile, BrakesForTheCurveAtTheShareItIsGiven) {
+  // the ICMP's legible braking (planner.icmp.legible_brake_share): a driver who extrapolates the
+  // ego's deceleration should not read the braking for the turn as a stop short of its lane
+  const SpeedLimits lim;
+  const auto hardest = [&](double share) {
+    const SpeedPlanResult r = PlanComfortProfile(8.0, 0.0, 95.0, Turn(), 12.0, lim, share);
+    EXPECT_EQ(r.status, SpeedStatus::kOk) << r.message;
+    double a_min = 0.0;
+    for (double t = 0.0; t <= r.plan.duration(); t += 0.05) a_min = std::min(a_min, r.plan.At(t).a);
+    return a_min;
+  };
+  EXPECT_LT(hardest(kComfortBrakeShare), -0.7 * kComfortBrakeShare * -lim.a_min);
+  EXPECT_GE(hardest(0.4), -0.4 * -lim.a_min - 1e-9);
+  EXPECT_LT(hardest(0.4), -0.3 * -lim.a_min);
+  EXPECT_EQ(PlanComfortProfile(8.0, 0.0, 95.0, Turn(), 12.0, lim, 0.0).status,
+            SpeedStatus::kInvalidInput);
+}
+
 TEST(ComfortProfile, RejectsWhatItCannotDo) {
   const SpeedLimits lim;
   // a curve 3 m ahead at 12 m/s cannot be braked for within a_min
