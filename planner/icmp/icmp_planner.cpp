@@ -1207,8 +1207,11 @@ struct IcmpPlanner::Impl {
       const double t_out = along.TimeAtStation(lanes[l].ego_out);
       for (const int i : c.relevant) {
         const OncomingObservation& v = c.snap.vehicles[i];
-        // a vehicle the ego is already in the way of stops for it: clearing its lane is the way
-        if (v.lane != static_cast<int>(l) || in_way(l, v.box.width)) continue;
+        // a vehicle the ego is already in the way of stops for it: clearing its lane is the way;
+        // one the last GO counts on that slows as predicted yields (rolling safety watches it)
+        if (v.lane != static_cast<int>(l) || in_way(l, v.box.width) || YieldingAsPredicted(v)) {
+          continue;
+        }
         const double v_in = pred.TimeAtStation(i, lanes[l].lane_in);
         const double v_out = pred.TimeAtStation(i, lanes[l].lane_out + v.box.length);
         if (v_in < t_out + opt.t_pet_min_s && v_out + opt.t_pet_min_s > t_in) threatened = true;
@@ -1382,9 +1385,21 @@ struct IcmpPlanner::Impl {
       const double free_run = d_entry - speed * opt.candidate_reaction_s;
       c.committed[i] =
           d_entry <= 0.0 || speed * speed / (2.0 * opt.candidate_stop_decel_mps2) >= free_run;
+      // a vehicle the last GO counts on and that slows as predicted (at H or harder) has made
+      // its choice: it stays a candidate, watched by rolling safety, rather than become an
+      // obstacle the ego must now wait for in the middle of its crossing
+      if (c.committed[i] && d_entry > 0.0 && YieldingAsPredicted(v)) c.committed[i] = false;
       if (past_centre) continue;
       c.relevant.push_back(static_cast<int>(i));
     }
+  }
+
+  // The last GO counts on `v` to yield, and it slows as predicted (at H or harder).
+  bool YieldingAsPredicted(const OncomingObservation& v) const {
+    if (!last_go || v.state.accel > opt.threshold_h_mps2) return false;
+    if (v.id == last_coop) return true;
+    return std::any_of(last_also.begin(), last_also.end(),
+                       [&](const Cooperator& k) { return k.id == v.id; });
   }
 
   // Step 11: once the grace time after GO has passed, a vehicle the plan counts on to yield (j,

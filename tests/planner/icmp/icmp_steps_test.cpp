@@ -154,6 +154,45 @@ TEST(IcmpSteps, AGapThatNeedsTwoVehiclesToYieldIsPlannedWithBothAsCooperating) {
   EXPECT_TRUE(r2.predicted_preempt.empty());
 }
 
+TEST(IcmpSteps, ACooperatingVehicleThatSlowsAsPredictedStaysCooperatingOnceItCannotStop) {
+  // GO before a vehicle 4.5 s from lane 0, 10 m short of the hold point at 5 m/s. Two seconds
+  // on, the vehicle (still at 12 m/s, 2.5 s out) can no longer stop comfortably, which makes an
+  // obstacle of a vehicle that keeps its speed; one that brakes, as the plan counts on, stays
+  // the cooperating vehicle instead of one the ego must now wait for mid-crossing (step 2)
+  const Scene s;
+  const PlanningSnapshot first = Approach(s, 10.0, 5.0, {{0, 4.5}});
+  const auto second = [&](const PlanResult& go, double accel) {
+    PlanningSnapshot snap = first;
+    snap.t = first.t + 2.0;
+    const TrajectoryPoint q = go.trajectory.At(snap.t);
+    snap.ego.t = snap.t;
+    snap.ego.position = q.position;
+    snap.ego.yaw = q.yaw;
+    snap.ego.speed = q.speed;
+    snap.ego.accel = q.accel;
+    OncomingObservation& v = snap.vehicles[0];
+    v.state.t = snap.t;
+    v.s += 12.0 * 2.0;
+    v.state.position = s.x.oncoming_lanes()[0].PositionAt(v.s - v.box.length / 2.0);
+    v.state.accel = accel;
+    return snap;
+  };
+  for (const double accel : {0.0, -1.5}) {
+    IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+    const PlanResult go = planner.Plan(first);
+    ASSERT_EQ(go.decision, PlanDecision::kGo) << go.message;
+    ASSERT_EQ(go.cooperating_vehicle, 1);
+    const PlanResult r = planner.Plan(second(go, accel));
+    if (accel < 0.0) {
+      EXPECT_EQ(r.decision, PlanDecision::kGo) << r.message;
+      EXPECT_EQ(r.cooperating_vehicle, 1) << r.message;
+    } else {
+      EXPECT_EQ(r.decision, PlanDecision::kYield) << r.message;
+      EXPECT_EQ(r.cooperating_vehicle, 0) << r.message;
+    }
+  }
+}
+
 TEST(IcmpSteps, RollingSafetyCallsAMismatchWhenTheVehicleWouldMeetTheEgoNotWhenItFollowsClose) {
   // GO before a vehicle 5.5 s from lane 0, 20 m short of the hold point at 5 m/s; 1.6 s on
   // (past the grace) it has kept its 12 m/s. At that speed it reaches P_c after the plan has
