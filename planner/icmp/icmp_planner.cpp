@@ -1218,16 +1218,23 @@ struct IcmpPlanner::Impl {
       }
     }
     if (!threatened || !std::isfinite(next_in)) return std::nullopt;
-    return StopWithin(c, path, s0, std::max(next_in - kGap - s0, 0.05));
+    return StopWithin(c, path, s0, std::max(next_in - kGap - s0, kAlreadyThereM));
   }
+
+  // [m] the shortest stop distance asked of StopWithin: the ego is there already
+  static constexpr double kAlreadyThereM = 0.05;
 
   // A stop `dist` metres ahead along `path` from station s0 (comfortably, else at the car's
   // deceleration, else the shortest smooth stop, which may run a few centimetres further);
   // standing where it is when the car practically stands; nullopt when the car cannot stop.
   std::optional<Trajectory> StopWithin(const Cycle& c, const Path& path, double s0,
                                        double dist) const {
-    const CurvatureTable curv = CurvatureTable::FromPath(path, s0, s0 + dist + 1.0);
     const double v0 = std::max(c.snap.ego.speed, 0.0);
+    // already there (the callers' 5 cm floor) and practically standing: stand. A 5 cm stop
+    // re-planned every cycle crept the nose into the lane ahead, in the way of a vehicle too
+    // close to stop for it (a soak collision, far_lane_heavy-553)
+    if (v0 < 0.1 && dist <= kAlreadyThereM + 1e-9) return Stand(c.snap.t, path, s0);
+    const CurvatureTable curv = CurvatureTable::FromPath(path, s0, s0 + dist + 1.0);
     SpeedPlanResult stop;
     for (const SpeedLimits& lim : {opt.speed.limits, HardBrakeLimits()}) {
       stop = PlanComfortableStop(v0, Bound(c.a0, lim.a_min, lim.a_max), dist, curv, lim);
@@ -1281,7 +1288,7 @@ struct IcmpPlanner::Impl {
       for (const OrientedBox& b : standing) {
         if (TimeToCollision(ego, Vec2{}, b, Vec2{}, 0.0, 0.1) == 0.0) {
           const double s0 = along.path.Project(c.snap.ego.position).s;
-          return StopWithin(c, along.path, s0, std::max(p.s - 0.5 - s0, 0.05));
+          return StopWithin(c, along.path, s0, std::max(p.s - 0.5 - s0, kAlreadyThereM));
         }
       }
     }

@@ -2,9 +2,12 @@
 # that had stopped for the ego inside lane 0's conflict zone stood in the ego's path; the ego,
 # clearing the lane (a motion without the TTC check), drove into it (collision at 41.7 s). Fixed
 # in the ICMP: a clearing motion that would drive the footprint into a vehicle standing now stops
-# 0.5 m short of it. The vehicle waits for the ego and the ego for it until the run ends at 60 s
-# (1 464 veh/h): a timeout, no collision.
-# expect: timeout
+# 0.5 m short of it. The vehicle then waited for the ego and the ego for it until the run ended
+# at 60 s (1 464 veh/h): a timeout, no collision. Since 2026-12-25 (the ICMP's cooperation
+# changes, and a car that stands where it is asked to stop standing instead of creeping 5 cm a
+# cycle) the run takes another course: the ego holds in lane 0 standing, goes before vehicle 19
+# at 24.4 s and crosses at 29.0 s with PET 1.75 s; the stop for a standing vehicle stays.
+# expect: completed
 name: far_lane_heavy-2209
 seed: 1095203238
 traffic:
