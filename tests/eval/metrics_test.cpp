@@ -292,8 +292,9 @@ TEST(Metrics, PredictionCountsOfConstructedLogUseTheCycleOfFirstZoneEntry) {
   EXPECT_EQ(m.pred_order.fn, 0);
 }
 
-TEST(Metrics, PredictionWithoutCrossingIsTakenAtEachDriversCommitment) {
-  // the ego stands with its front at x = -16.2, short of every lane band
+// A run that times out at 5 s with the ego standing, its front at x = -16.2, short of every lane
+// band, and a planning cycle every 0.1 s that tries no one.
+RunLog StandingRun() {
   RunLog log;
   log.status = RunStatus::kTimeout;
   log.end_time = 5.0;
@@ -301,15 +302,19 @@ TEST(Metrics, PredictionWithoutCrossingIsTakenAtEachDriversCommitment) {
   for (int k = 0; k <= 50; ++k) {
     PlanRecord p;
     p.t = 0.1 * k;
-    if (k == 20) {  // 7 commits at 2.05 s: this cycle predicted it to yield
-      p.result.candidates = {Candidate(7)};
-      p.result.cooperating_vehicle = 7;
-    }
-    if (k == 12 || k == 15) {  // 12 commits at 3.0 s; the last cycle before that tried it: 1.5 s
-      p.result.candidates = {Candidate(12)};
-      p.result.predicted_preempt = {12};
-    }
     log.plans.push_back(p);
+  }
+  return log;
+}
+
+TEST(Metrics, PredictionWithoutCrossingIsTakenAtEachDriversCommitment) {
+  RunLog log = StandingRun();
+  // 7 commits at 2.05 s: the cycle at 2.0 s predicted it to yield
+  log.plans[20].result.candidates = {Candidate(7)};
+  log.plans[20].result.cooperating_vehicle = 7;
+  for (const int k : {12, 15}) {  // 12 commits at 3.0 s; the last cycle before that tried it: 1.5 s
+    log.plans[k].result.candidates = {Candidate(12)};
+    log.plans[k].result.predicted_preempt = {12};
   }
   log.drivers = {Driver(7, world::Decision::kYield, 2.05),
                  Driver(8, world::Decision::kPreempt, 2.5), Driver(9, world::Decision::kNone, -1.0),
@@ -331,21 +336,11 @@ TEST(Metrics, PredictionWithoutCrossingIsTakenAtEachDriversCommitment) {
 }
 
 TEST(Metrics, AVehicleAlsoPredictedToYieldIsScoredAsAYieldPrediction) {
-  // multi-vehicle cooperation: the cycle counts on 7 and, in the same plan, on 9 to yield
-  RunLog log;
-  log.status = RunStatus::kTimeout;
-  log.end_time = 5.0;
-  AddEgoLine(log, -20.0, 0.0, 5.0);
-  for (int k = 0; k <= 50; ++k) {
-    PlanRecord p;
-    p.t = 0.1 * k;
-    if (k == 20) {
-      p.result.candidates = {Candidate(7)};
-      p.result.cooperating_vehicle = 7;
-      p.result.also_yielding = {9};
-    }
-    log.plans.push_back(p);
-  }
+  // multi-vehicle cooperation: the cycle at 2.0 s counts on 7 and, in the same plan, on 9
+  RunLog log = StandingRun();
+  log.plans[20].result.candidates = {Candidate(7)};
+  log.plans[20].result.cooperating_vehicle = 7;
+  log.plans[20].result.also_yielding = {9};
   log.drivers = {Driver(7, world::Decision::kYield, 2.05),
                  Driver(9, world::Decision::kPreempt, 2.05)};
   const RunMetrics m = ComputeMetrics(log);

@@ -28,6 +28,26 @@ PlanningSnapshot Approach(const Scene& s, double before, double speed,
   return snap;
 }
 
+// `first` `dt` seconds on: the ego where the GO plan `go` has it, vehicle 1 (in lane 0) on at
+// its 12 m/s with acceleration `accel`.
+PlanningSnapshot Later(const Scene& s, const PlanningSnapshot& first, const PlanResult& go,
+                       double dt, double accel) {
+  PlanningSnapshot snap = first;
+  snap.t = first.t + dt;
+  const TrajectoryPoint q = go.trajectory.At(snap.t);
+  snap.ego.t = snap.t;
+  snap.ego.position = q.position;
+  snap.ego.yaw = q.yaw;
+  snap.ego.speed = q.speed;
+  snap.ego.accel = q.accel;
+  OncomingObservation& v = snap.vehicles[0];
+  v.state.t = snap.t;
+  v.s += 12.0 * dt;
+  v.state.position = s.x.oncoming_lanes()[0].PositionAt(v.s - v.box.length / 2.0);
+  v.state.accel = accel;
+  return snap;
+}
+
 TEST(IcmpSteps, EveryStepOfTheCycleIsTimedInOrder) {
   const Scene s;
   IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
@@ -161,28 +181,12 @@ TEST(IcmpSteps, ACooperatingVehicleThatSlowsAsPredictedStaysCooperatingOnceItCan
   // the cooperating vehicle instead of one the ego must now wait for mid-crossing (step 2)
   const Scene s;
   const PlanningSnapshot first = Approach(s, 10.0, 5.0, {{0, 4.5}});
-  const auto second = [&](const PlanResult& go, double accel) {
-    PlanningSnapshot snap = first;
-    snap.t = first.t + 2.0;
-    const TrajectoryPoint q = go.trajectory.At(snap.t);
-    snap.ego.t = snap.t;
-    snap.ego.position = q.position;
-    snap.ego.yaw = q.yaw;
-    snap.ego.speed = q.speed;
-    snap.ego.accel = q.accel;
-    OncomingObservation& v = snap.vehicles[0];
-    v.state.t = snap.t;
-    v.s += 12.0 * 2.0;
-    v.state.position = s.x.oncoming_lanes()[0].PositionAt(v.s - v.box.length / 2.0);
-    v.state.accel = accel;
-    return snap;
-  };
   for (const double accel : {0.0, -1.5}) {
     IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
     const PlanResult go = planner.Plan(first);
     ASSERT_EQ(go.decision, PlanDecision::kGo) << go.message;
     ASSERT_EQ(go.cooperating_vehicle, 1);
-    const PlanResult r = planner.Plan(second(go, accel));
+    const PlanResult r = planner.Plan(Later(s, first, go, 2.0, accel));
     if (accel < 0.0) {
       EXPECT_EQ(r.decision, PlanDecision::kGo) << r.message;
       EXPECT_EQ(r.cooperating_vehicle, 1) << r.message;
@@ -206,19 +210,7 @@ TEST(IcmpSteps, RollingSafetyCallsAMismatchWhenTheVehicleWouldMeetTheEgoNotWhenI
     const PlanResult go = planner.Plan(first);
     ASSERT_EQ(go.decision, PlanDecision::kGo) << go.message;
     ASSERT_EQ(go.cooperating_vehicle, 1);
-    PlanningSnapshot snap = first;
-    snap.t = first.t + 1.6;
-    const TrajectoryPoint q = go.trajectory.At(snap.t);
-    snap.ego.t = snap.t;
-    snap.ego.position = q.position;
-    snap.ego.yaw = q.yaw;
-    snap.ego.speed = q.speed;
-    snap.ego.accel = q.accel;
-    OncomingObservation& v = snap.vehicles[0];
-    v.state.t = snap.t;
-    v.s += 12.0 * 1.6;
-    v.state.position = s.x.oncoming_lanes()[0].PositionAt(v.s - v.box.length / 2.0);
-    const PlanResult r = planner.Plan(snap);
+    const PlanResult r = planner.Plan(Later(s, first, go, 1.6, 0.0));
     EXPECT_EQ(r.rolling_mismatch, margin > 0.0) << r.message;
     EXPECT_EQ(r.decision, margin > 0.0 ? PlanDecision::kYield : PlanDecision::kGo) << r.message;
   }
