@@ -4,7 +4,10 @@
 # cycle, the 5 cm stops crept its nose 4 cm into the band of lane 2's vehicle, which made that
 # lane one the ego is in the way of, to be cleared, in front of a vehicle 20 m away at 12 m/s
 # that could not stop for it: collision at 26.9 s. Fixed in the ICMP: a car that practically
-# stands where it is asked to stop stands (planner/icmp/icmp_planner.cpp, StopWithin).
+# stands where it is asked to stop stands (planner/icmp/icmp_planner.cpp, StopWithin). It now
+# crosses at 45.1 s, but with PET 0.88 s to vehicle 19, which had just passed through lane 2
+# when the standing ego set off behind it (before the cooperation changes: 44.3 s, PET 1.69 s):
+# left open (docs/reliability.md, "The soak after the cooperation changes").
 # expect: completed
 name: far_lane_heavy-553
 seed: 1956193898
