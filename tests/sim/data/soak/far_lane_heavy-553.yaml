@@ -1,4 +1,4 @@
-# Soak finding (assets/studies/soak.yaml, run far_lane_heavy-553-icmp, build ce942cb): holding
+# Soak finding (assets/studies/soak.yaml, run far_lane_heavy-553-icmp, build 31db197): holding
 # in lane 0's zone before lane 2 (its hold before the next lane), the ego stood at its hold point
 # and was asked each cycle for a 5 cm stop ahead, the floor of the stop distance; re-planned every
 # cycle, the 5 cm stops crept its nose 4 cm into the band of lane 2's vehicle, which made that
