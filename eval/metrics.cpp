@@ -315,10 +315,7 @@ std::vector<int> TriedVehicles(const planner::PlanResult& r) {
 }
 
 std::string Predicted(const planner::PlanResult& r, int id) {
-  if (id == r.cooperating_vehicle) return "yield";
-  if (std::find(r.also_yielding.begin(), r.also_yielding.end(), id) != r.also_yielding.end()) {
-    return "yield";
-  }
+  if (r.PredictsYield(id)) return "yield";
   if (std::find(r.predicted_preempt.begin(), r.predicted_preempt.end(), id) !=
       r.predicted_preempt.end()) {
     return "preempt";

@@ -3,6 +3,7 @@
 // simulator's driver model.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -65,6 +66,13 @@ struct PlanResult {
   double solve_time_ms = 0.0;        // [ms] wall time of this cycle (filled by the caller)
   std::vector<StepTime> step_times;  // [ms] per step of the cycle, in the order they ran
   std::string message;
+
+  /// The plan counts on vehicle `id` to yield: the cooperating vehicle or one also yielding.
+  bool PredictsYield(int id) const {
+    return id != 0 &&
+           (id == cooperating_vehicle ||
+            std::find(also_yielding.begin(), also_yielding.end(), id) != also_yielding.end());
+  }
 };
 
 class Planner {

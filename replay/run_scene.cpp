@@ -253,11 +253,7 @@ render::FrameScene Frame(const RunLog& log, double t, const world::Intersection&
         if (d->decision == world::Decision::kYield) v.role = render::VehicleRole::kYielding;
         if (d->decision == world::Decision::kPreempt) v.role = render::VehicleRole::kPreempting;
       }
-      if (r0.id == coop ||
-          (plan != nullptr && std::find(plan->also_yielding.begin(), plan->also_yielding.end(),
-                                        r0.id) != plan->also_yielding.end())) {
-        v.role = render::VehicleRole::kCooperating;
-      }
+      if (plan != nullptr && plan->PredictsYield(r0.id)) v.role = render::VehicleRole::kCooperating;
       f.vehicles.push_back(v);
     }
   }

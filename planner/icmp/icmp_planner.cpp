@@ -818,7 +818,7 @@ struct IcmpPlanner::Impl {
       Rejection why;
       also.clear();
       if (!w.frame.clearing) {
-        why = CheckOrder(c.snap, w.pred, *traj, *o.lanes, w.frame, c.cleared, &also);
+        why = CheckOrder(c.snap, w.pred, *traj, *o.lanes, w.frame, c.cleared, also);
       }
       if (!why.rejected()) why = CheckDrivable(*traj);
       // clearing, the quintic goes without the TTC check (it must leave the lane); the whole
@@ -1013,7 +1013,7 @@ struct IcmpPlanner::Impl {
   Rejection CheckOrder(const PlanningSnapshot& snap, const TrafficPrediction& pred,
                        const Trajectory& traj, const std::vector<LaneCrossing>& lanes,
                        const CandidateFrame& f, const std::vector<bool>& cleared,
-                       std::vector<int>* also) const {
+                       std::vector<int>& also) const {
     for (const int oi : f.obstacles) {
       const OncomingObservation& o = snap.vehicles[oi];
       const LaneCrossing& c = lanes[o.lane];
@@ -1037,7 +1037,7 @@ struct IcmpPlanner::Impl {
       if (t_out + opt.t_pet_min_s > t_arrive) {
         const double t_centre = traj.TimeAtStation(std::min(c.ego_centre, c.ego_out)) - snap.t;
         if (CanYieldToo(snap, wi, c, t_centre)) {
-          also->push_back(wi);
+          also.push_back(wi);
           continue;
         }
         return {PlanStep::kOrder, RejectReason::kPetToLaterVehicle, w.id, w.lane, t_out - snap.t,
@@ -1518,7 +1518,7 @@ struct IcmpPlanner::Impl {
     const auto crossings = Sweep(rest.path, rest.points.empty() ? 0.0 : rest.points[0].s);
     std::vector<int> also;
     if (rest.points.size() <= 2 ||
-        CheckOrder(c.snap, pred, rest, crossings, f, c.cleared, &also).rejected() ||
+        CheckOrder(c.snap, pred, rest, crossings, f, c.cleared, also).rejected() ||
         CheckTtc(c.snap, pred, rest).rejected()) {
       return;
     }
