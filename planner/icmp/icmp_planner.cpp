@@ -1121,8 +1121,21 @@ struct IcmpPlanner::Impl {
     const CurvatureTable curv =
         CurvatureTable::FromPath(path, s_ego, s_ego + std::max(dist, to_zone) + 1.0);
     const SpeedLimits& lim = opt.speed.limits;
-    SpeedPlanResult stop =
-        PlanComfortableStop(v0, Bound(a0, lim.a_min, lim.a_max), dist, curv, lim);
+    SpeedPlanResult stop;
+    if (hold >= s_ego && opt.approach_speed_mps > 0.0) {
+      if (std::optional<SpeedPlan> roll = RollToHold(v0, a0, dist, path, s_ego)) {
+        return {Rebased(*roll, path, s_ego, snap.t), true};
+      }
+      // within the roll's stop: that stop, not the least-jerk one, which creeps the last metres
+      // (the natural stop's remaining time is at most 2 dist / v)
+      if (v0 > 0.1) {
+        stop = PlanComfortableStop(v0, Bound(a0, lim.a_min, lim.a_max), dist, curv, lim,
+                                   std::max(2.0 * dist / v0, 0.2));
+      }
+    }
+    if (stop.status != SpeedStatus::kOk) {
+      stop = PlanComfortableStop(v0, Bound(a0, lim.a_min, lim.a_max), dist, curv, lim);
+    }
     if (stop.status != SpeedStatus::kOk && to_zone > dist) {  // too close: the zone's edge
       stop = PlanComfortableStop(v0, Bound(a0, lim.a_min, lim.a_max), to_zone, curv, lim);
     }
@@ -1147,6 +1160,40 @@ struct IcmpPlanner::Impl {
       return {Stand(snap.t, path, s_ego), true};
     }
     return {Rebased(stop.plan, path, s_ego, snap.t), stop.status == SpeedStatus::kOk};
+  }
+
+  // The YIELD approach (step 10): slow comfortably to approach_speed_mps at the point from
+  // which the comfortable stop at that speed ends at the hold point `dist` ahead, roll, and stop
+  // there. At that speed every path within kappa_max keeps v^2 kappa within a_lat,max, so a gap
+  // that opens finds the ego rolling rather than standing (T_kin,min of step 6 from 3.5 m/s, not
+  // from rest). None when the option is 0, the approach is too short or the slow-down is not
+  // comfortable: then the least-jerk stop at the hold point (PlanStop).
+  std::optional<SpeedPlan> RollToHold(double v0, double a0, double dist, const Path& path,
+                                      double s_ego) const {
+    constexpr double kLeastRollM = 1.0;  // shorter, the stop alone
+    const SpeedLimits& lim = opt.speed.limits;
+    const double v_roll = opt.approach_speed_mps;
+    if (!(v_roll > 0.0)) return std::nullopt;
+    // the natural quintic stop from v (T = 2 d / v, no creep at its end) peaks at 0.9375 v^2 / d of
+    // deceleration and 1.443 v^3 / d^2 of jerk: long enough for the comfortable brake and half the
+    // jerk bound
+    const double d_stop =
+        std::max(0.9375 * v_roll * v_roll / (kComfortBrakeShare * -lim.a_min),
+                 std::sqrt(1.443 * v_roll * v_roll * v_roll / (0.5 * lim.jerk_max)));
+    const double d_roll = dist - d_stop;
+    if (d_roll < kLeastRollM) return std::nullopt;
+    const SpeedPlanResult slow =
+        PlanComfortableArrival(v0, Bound(a0, lim.a_min, lim.a_max), d_roll, v_roll,
+                               CurvatureTable::FromPath(path, s_ego, s_ego + d_roll + 1.0), lim);
+    if (slow.status != SpeedStatus::kOk) return std::nullopt;
+    // the natural stop itself: the least-jerk duration would creep the last metres
+    const SpeedPlanResult stop = PlanComfortableStop(
+        v_roll, 0.0, d_stop, CurvatureTable::FromPath(path, s_ego + d_roll, s_ego + dist + 1.0),
+        lim, 2.0 * d_stop / v_roll);
+    if (stop.status != SpeedStatus::kOk) return std::nullopt;
+    SpeedPlan plan = slow.plan;
+    for (const Quintic& q : stop.plan.pieces) plan.Append(q);
+    return plan;
   }
 
   // `plan` (stations from 0) sampled along `path` from station s0 at time t0, holding `hold`

@@ -84,6 +84,8 @@ struct IcmpOptions {
                                      // of |a_min| (else 0.75)
   double exit_speed_mps = 8.0;       // speed the ramp after P_c reaches (speed_to_d: ramp) [m/s]
   double hold_margin_m = 0.5;        // hold short of the first conflict zone by [m]
+  double approach_speed_mps = 3.5;   // yielding, roll at this speed to the hold point's stop
+                                     // (0: the least-jerk stop at the hold point) [m/s]
   double min_lead_m = 4.0;           // P_c at least this far ahead of the ego [m]
   double exit_join_m = 10.0;         // the path joins the exit lane this far past the exit line [m]
   double mismatch_grace_s = 1.5;     // rolling safety starts this long after GO [s]
@@ -207,6 +209,11 @@ struct IcmpOptions {
     v(FieldInfo{"hold_margin_m", "m", "hold short of the first conflict zone by",
                 Range::Closed(0.0, 10.0)},
       hold_margin_m);
+    v(FieldInfo{"approach_speed_mps", "m/s",
+                "yielding, slow to this speed and roll to the comfortable stop at the hold point "
+                "(0: the least-jerk stop at the hold point)",
+                Range::Closed(0.0, 10.0)},
+      approach_speed_mps);
     v(FieldInfo{"min_lead_m", "m", "conflict points at least this far ahead of the ego",
                 Range::Closed(0.5, 20.0)},
       min_lead_m);

@@ -6,6 +6,9 @@
 #include <limits>
 #include <nlopt.hpp>
 #include <sstream>
+#include <string>
+
+#include "common/format.h"
 
 namespace turnlab::planner {
 
@@ -829,17 +832,17 @@ SpeedPlanResult PlanExitSpeed(double v_c, double exit_length, double v_exit,
   return res;
 }
 
-SpeedPlanResult PlanComfortableStop(double v0, double a0, double stop_distance,
-                                    const CurvatureTable& curvature, const SpeedLimits& lim,
-                                    double max_duration) {
+SpeedPlanResult PlanComfortableArrival(double v0, double a0, double distance, double v_end,
+                                       const CurvatureTable& curvature, const SpeedLimits& lim,
+                                       double max_duration) {
   SpeedPlanResult res;
-  if (!std::isfinite(v0) || !std::isfinite(a0) || !std::isfinite(stop_distance) || v0 < 0.0 ||
-      stop_distance < 0.0 || !(max_duration > 0.1)) {
-    res.message = "invalid input: needs v0 >= 0, stop_distance >= 0, max_duration > 0.1 s";
+  if (!std::isfinite(v0) || !std::isfinite(a0) || !std::isfinite(distance) || v0 < 0.0 ||
+      distance < 0.0 || !(max_duration > 0.1) || !std::isfinite(v_end) || v_end < 0.0) {
+    res.message = "invalid input: needs v0 >= 0, distance >= 0, v_end >= 0, max_duration > 0.1 s";
     res.check.worst = SpeedConstraint::kInput;
     return res;
   }
-  if (v0 <= 1e-9 && std::abs(a0) <= 1e-9 && stop_distance <= 1e-9) {
+  if (v0 <= 1e-9 && std::abs(a0) <= 1e-9 && distance <= 1e-9 && v_end <= 1e-9) {
     Quintic still;
     still.duration = 0.1;
     res.plan.Append(still);
@@ -853,7 +856,7 @@ SpeedPlanResult PlanComfortableStop(double v0, double a0, double stop_distance,
   const double t_min = 0.1;
   double best_T = -1.0, best_j = kInf, least_score = kInf, least_T = t_min;
   auto check_at = [&](double T) {
-    const Quintic q = FitQuintic(v0, a0, stop_distance, T, 0.0);
+    const Quintic q = FitQuintic(v0, a0, distance, T, v_end);
     return CheckQuintic(q, PieceProblem(q, curvature), lim, false);
   };
   std::vector<double> grid(n);
@@ -863,7 +866,7 @@ SpeedPlanResult PlanComfortableStop(double v0, double a0, double stop_distance,
     const double T = grid[i];
     const SpeedCheck c = check_at(T);
     if (c.feasible) {
-      const double j = JerkIntegral(FitQuintic(v0, a0, stop_distance, T, 0.0));
+      const double j = JerkIntegral(FitQuintic(v0, a0, distance, T, v_end));
       if (j < best_j) best_j = j, best_T = T, best_i = i;
     } else if (c.score < least_score) {
       least_score = c.score;
@@ -871,19 +874,22 @@ SpeedPlanResult PlanComfortableStop(double v0, double a0, double stop_distance,
     }
   }
   if (best_T < 0.0) {
-    const Quintic q = FitQuintic(v0, a0, stop_distance, least_T, 0.0);
+    const Quintic q = FitQuintic(v0, a0, distance, least_T, v_end);
     res.plan.Append(q);
     res.status = SpeedStatus::kInfeasible;
     res.check = CheckQuintic(q, PieceProblem(q, curvature), lim, true);
-    res.message = "no comfortable stop within " + std::to_string(stop_distance) +
-                  " m: " + ToString(res.check.worst) + " (" + res.check.message + ")";
+    res.message =
+        (v_end > 0.0 ? "no comfortable slow-down to " + FormatFixed(v_end, 2) + " m/s within "
+                     : std::string("no comfortable stop within ")) +
+        std::to_string(distance) + " m: " + ToString(res.check.worst) + " (" + res.check.message +
+        ")";
     return res;
   }
   // refine between the neighbours by golden section on the jerk integral (infeasible = +inf)
   {
     double a = grid[std::max(0, best_i - 1)], b = grid[std::min(n - 1, best_i + 1)];
     auto f = [&](double T) {
-      return check_at(T).feasible ? JerkIntegral(FitQuintic(v0, a0, stop_distance, T, 0.0)) : kInf;
+      return check_at(T).feasible ? JerkIntegral(FitQuintic(v0, a0, distance, T, v_end)) : kInf;
     };
     const double r = 0.5 * (std::sqrt(5.0) - 1.0);
     double c = b - r * (b - a), d = a + r * (b - a), fc = f(c), fd = f(d);
@@ -897,12 +903,21 @@ SpeedPlanResult PlanComfortableStop(double v0, double a0, double stop_distance,
     const double T = fc < fd ? c : d;
     if (std::min(fc, fd) < best_j) best_T = T;
   }
-  const Quintic q = FitQuintic(v0, a0, stop_distance, best_T, 0.0);
+  const Quintic q = FitQuintic(v0, a0, distance, best_T, v_end);
   res.plan.Append(q);
   res.check = CheckQuintic(q, PieceProblem(q, curvature), lim, true);
   res.status = res.check.feasible ? SpeedStatus::kOk : SpeedStatus::kInfeasible;
-  res.message = res.check.feasible ? "stop in " + std::to_string(best_T) + " s" : res.check.message;
+  res.message = !res.check.feasible ? res.check.message
+                : v_end > 0.0       ? "slow to " + FormatFixed(v_end, 2) + " m/s in " +
+                                    FormatFixed(best_T, 2) + " s"
+                              : "stop in " + std::to_string(best_T) + " s";
   return res;
+}
+
+SpeedPlanResult PlanComfortableStop(double v0, double a0, double stop_distance,
+                                    const CurvatureTable& curvature, const SpeedLimits& lim,
+                                    double max_duration) {
+  return PlanComfortableArrival(v0, a0, stop_distance, 0.0, curvature, lim, max_duration);
 }
 
 Trajectory SampleTrajectory(const SpeedPlan& plan, const Path& path, double t0, double dt,

@@ -277,6 +277,13 @@ SpeedPlanResult PlanComfortableStop(double v0, double a0, double stop_distance,
                                     const CurvatureTable& curvature, const SpeedLimits& limits,
                                     double max_duration = 30.0);
 
+/// Comfortable arrival: the same from (v0, a0) to s' = v_end, s'' = 0 exactly at `distance`
+/// [m] (PlanComfortableStop is the case v_end = 0); the ICMP's YIELD approach slows with it to
+/// the roll speed before the stop (docs/design.md, ICMP step 10).
+SpeedPlanResult PlanComfortableArrival(double v0, double a0, double distance, double v_end,
+                                       const CurvatureTable& curvature, const SpeedLimits& limits,
+                                       double max_duration = 30.0);
+
 /// Samples `plan` along `path` every dt [s] (0.05–0.1 s) from absolute time t0 to the plan's end
 /// (plus `hold` seconds of the final state), positions and headings from the path.
 Trajectory SampleTrajectory(const SpeedPlan& plan, const Path& path, double t0, double dt,

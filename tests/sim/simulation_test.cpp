@@ -102,10 +102,14 @@ TEST(SignalRuns, NoPlannerPassesItsStopLineOnRed) {
     EXPECT_TRUE(log.collisions.empty()) << planner;
     const double line = MakeIntersection(s).ego_stop_line_s();  // front bumper at the line
     double closest = 1e9;
-    for (const EgoSample& e : log.ego) {
+    for (std::size_t k = 1; k < log.ego.size(); ++k) {
+      const EgoSample& e = log.ego[k];
       if (s.signal.StateAt(e.state.t).phase != world::SignalPhase::kRed) continue;
-      ASSERT_LE(e.path_s, line) << planner << " at t = " << e.state.t;
-      closest = std::min(closest, line - e.path_s);
+      // on red the line is not crossed; an ego that entered on green and still waits in the
+      // box when the next red begins clears it (the oncoming traffic has red too)
+      const bool crosses = log.ego[k - 1].path_s <= line && e.path_s > line;
+      ASSERT_FALSE(crosses) << planner << " at t = " << e.state.t;
+      if (e.path_s <= line) closest = std::min(closest, line - e.path_s);
     }
     EXPECT_LT(closest, 1.5) << planner;  // it waited at the line (1 m short of it)
     EXPECT_GT(log.travel_time, 40.0) << planner;

@@ -96,6 +96,37 @@ PlanningSnapshot InLaneZero(const HoldScene& s, double speed, double arrival) {
   return snap;
 }
 
+// Yielding on the approach (step 10): the ego 25 m short of the hold point at 8 m/s, a platoon in
+// lane 0 every 1.5 s. It slows to approach_speed_mps and rolls at it to the point from which the
+// comfortable stop ends at the hold point, so a gap finds it moving, and it stops there without
+// the least-jerk stop's creep over the last metres (approach_speed_mps 0), which arrives later.
+TEST(IcmpPlanner, YieldingOnTheApproachItRollsToTheHoldPointsStopRatherThanCreep) {
+  double arrival[2] = {0.0, 0.0};
+  for (const double v_roll : {3.5, 0.0}) {
+    HoldScene s;
+    s.options.approach_speed_mps = v_roll;
+    IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+    const double hold = s.x.hold_s(s.options.hold_margin_m);
+    PlanningSnapshot snap = testing::EgoOnNominalPath(s, 10.0, hold - 25.0, 8.0);
+    for (int k = 0; k < 8; ++k) {
+      snap.vehicles.push_back(testing::Arriving(s, snap.t, k + 1, 0, 0.5 + 1.5 * k));
+    }
+    const PlanResult r = planner.Plan(snap);
+    ASSERT_EQ(r.decision, PlanDecision::kYield) << r.message;
+    ASSERT_FALSE(r.trajectory.empty());
+    double t_hold = r.trajectory.points.back().t, v_before = 0.0;
+    for (const auto& q : r.trajectory.points) {
+      if (q.s <= hold - 5.8) v_before = q.speed;  // where the stop from 3.5 m/s begins
+      if (q.s >= hold - 0.05) t_hold = std::min(t_hold, q.t);
+    }
+    EXPECT_NEAR(r.trajectory.points.back().s, hold, 0.05);
+    EXPECT_NEAR(r.trajectory.points.back().speed, 0.0, 1e-6);
+    if (v_roll > 0.0) EXPECT_NEAR(v_before, v_roll, 0.1);
+    arrival[v_roll > 0.0 ? 0 : 1] = t_hold - snap.t;
+  }
+  EXPECT_LT(arrival[0], arrival[1] - 0.25) << arrival[0] << " s against " << arrival[1] << " s";
+}
+
 TEST(IcmpPlanner, InsideAZoneItHoldsBeforeTheNextLaneRatherThanCrossInFrontOfAVehicle) {
   const HoldScene s;
   IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
