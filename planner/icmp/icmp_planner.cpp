@@ -1093,16 +1093,26 @@ struct IcmpPlanner::Impl {
     bool feasible = false;  // a stop short of the first conflict zone within the car's limits
   };
 
+  // The path the ego follows once it is more than 0.5 m off the nominal one: the last plan's;
+  // null while it is on the nominal path.
+  const Path* OwnPath(const Vec2& ego) const {
+    if (last_plan.empty() || std::abs(OnNominal(ego).lateral) <= kOffNominalM) return nullptr;
+    return &last_plan.path;
+  }
+  static constexpr double kOffNominalM = 0.5;
+  // the ego's projection on the nominal path, near the station tracked cycle after cycle
+  PathProjection OnNominal(const Vec2& ego) const {
+    return x.nominal_path().Project(ego, station.last() - StationTracker::kBehind_m,
+                                    station.last() + StationTracker::kAhead_m);
+  }
+
   // Stop at the hold point (step 10), or, once the ego has crept past it, at the edge of the
   // first conflict zone; comfortably if it can, else as hard as the car may.
   StopPlan PlanStop(const PlanningSnapshot& snap, double a0) const {
     // along the previous path when the ego has left the nominal one, else the nominal path
-    const Path& nominal = x.nominal_path();
-    const PathProjection pn =
-        nominal.Project(snap.ego.position, station.last() - StationTracker::kBehind_m,
-                        station.last() + StationTracker::kAhead_m);
-    const bool off_nominal = std::abs(pn.lateral) > 0.5 && !last_plan.empty();
-    const Path& path = off_nominal ? last_plan.path : nominal;
+    const PathProjection pn = OnNominal(snap.ego.position);
+    const bool off_nominal = std::abs(pn.lateral) > kOffNominalM && !last_plan.empty();
+    const Path& path = off_nominal ? last_plan.path : x.nominal_path();
     const double s_ego = off_nominal ? path.Project(snap.ego.position).s : pn.s;
     double hold;
     if (off_nominal) {
@@ -1422,6 +1432,17 @@ struct IcmpPlanner::Impl {
   // cleared), their arrival at the conflict zone and whether they are committed.
   void SelectVehicles(Cycle& c) const {
     const auto& lanes = x.oncoming_lanes();
+    // where the ego leaves each lane's strip: the nominal zone's end, or further along the lane
+    // where the ego's own path crosses it once the ego has left the nominal path (a vehicle past
+    // the nominal zone may still be in the ego's way there)
+    std::vector<double> zone_out(lanes.size());
+    for (std::size_t l = 0; l < lanes.size(); ++l) zone_out[l] = lanes[l].zone_out_s;
+    if (const Path* own = OwnPath(c.snap.ego.position)) {
+      const std::vector<LaneCrossing> crossings = Sweep(*own, own->Project(c.snap.ego.position).s);
+      for (std::size_t l = 0; l < lanes.size(); ++l) {
+        if (crossings[l].crosses) zone_out[l] = std::max(zone_out[l], crossings[l].lane_out);
+      }
+    }
     const std::size_t n = c.snap.vehicles.size();
     c.arrival.assign(n, kInf);
     c.committed.assign(n, false);
@@ -1432,7 +1453,7 @@ struct IcmpPlanner::Impl {
       // vehicles there can only be checked by TTC, not planned around
       const bool past_centre = c.entered[v.lane] && c.snap.ego.position.x < lanes[v.lane].center_x;
       const world::OncomingLane& lane = lanes[v.lane];
-      if (v.s - v.box.length > lane.zone_out_s) continue;
+      if (v.s - v.box.length > zone_out[v.lane]) continue;
       const double d_entry = lane.zone_in_s - v.s;
       const double speed = std::max(v.state.speed, 0.0);
       c.arrival[i] = d_entry <= 0.0 ? 0.0 : speed > 0.1 ? d_entry / speed : kInf;

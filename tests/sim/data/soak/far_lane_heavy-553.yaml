@@ -5,10 +5,11 @@
 # lane one the ego is in the way of, to be cleared, in front of a vehicle 20 m away at 12 m/s
 # that could not stop for it: collision at 26.9 s. Fixed in the ICMP: a car that practically
 # stands where it is asked to stop stands (planner/icmp/icmp_planner.cpp, StopWithin). It now
-# crosses at 45.1 s, but with PET 0.88 s to vehicle 19, which had just passed through lane 2
-# when the standing ego set off behind it (before the cooperation changes: 44.3 s, PET 1.69 s):
-# left open (docs/reliability.md, "The soak after the cooperation changes").
+# crossed at 45.1 s, but with PET 0.88 s to vehicle 19, which had just passed through lane 2
+# when the standing ego set off behind it; that run is far_lane_heavy-553-stop.yaml. Since the
+# rolling approach while yielding (0dd5d36) this one crosses at 28.7 s with PET 1.51 s.
 # expect: completed
+# expect PET >= 1.0
 name: far_lane_heavy-553
 seed: 1956193898
 traffic:

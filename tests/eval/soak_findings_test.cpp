@@ -1,13 +1,17 @@
 // The soak's findings (assets/studies/soak.yaml, docs/reliability.md), each a scenario under
 // tests/sim/data/soak/ with only the fields that differ from the default scenario. Each file says
-// what it must give in a line "# expect: completed" or "# expect: timeout"; none may collide.
+// what it must give in a line "# expect: completed" or "# expect: timeout", and may ask for a
+// least PET in a line "# expect PET >= 1.0" (seconds); none may collide.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "eval/metrics.h"
 #include "sim/scenario_loader.h"
 #include "sim/simulation.h"
 
@@ -36,6 +40,16 @@ std::string Expected(const fs::path& file) {
   return "";
 }
 
+// The least PET [s] named by the file's "# expect PET >= X" line (NaN when it has none).
+double ExpectedPet(const fs::path& file) {
+  std::ifstream in(file);
+  const std::string key = "# expect PET >= ";
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(key.size()));
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 TEST(SoakFindings, EveryFindingRunsAsItsFileExpectsWithoutCollision) {
   const std::vector<fs::path> files = Findings();
   ASSERT_FALSE(files.empty());
@@ -47,6 +61,9 @@ TEST(SoakFindings, EveryFindingRunsAsItsFileExpectsWithoutCollision) {
     const RunLog log = RunScenario(LoadScenarioFile(file.string()));
     EXPECT_NE(log.status, RunStatus::kCollision) << log.message;
     EXPECT_EQ(std::string(ToString(log.status)), expected) << log.message;
+    if (const double pet = ExpectedPet(file); !std::isnan(pet)) {
+      EXPECT_GE(eval::ComputeMetrics(log).pet_s, pet);  // NaN (no conflict) fails too
+    }
   }
 }
 
