@@ -1100,6 +1100,7 @@ struct IcmpPlanner::Impl {
     return &last_plan.path;
   }
   static constexpr double kOffNominalM = 0.5;
+  static constexpr double kNearerM = 0.05;  // [m] nearer to the last plan's path by this
   // the ego's projection on the nominal path, near the station tracked cycle after cycle
   PathProjection OnNominal(const Vec2& ego) const {
     return x.nominal_path().Project(ego, station.last() - StationTracker::kBehind_m,
@@ -1109,11 +1110,17 @@ struct IcmpPlanner::Impl {
   // Stop at the hold point (step 10), or, once the ego has crept past it, at the edge of the
   // first conflict zone; comfortably if it can, else as hard as the car may.
   StopPlan PlanStop(const PlanningSnapshot& snap, double a0) const {
-    // along the previous path when the ego has left the nominal one, else the nominal path
+    // along the path the ego is on: the last plan's once the ego has left the nominal path or
+    // is nearer to the last plan's (a stop along the nominal path from beside it would start
+    // up to 0.5 m from the car, and the controller would steer it across), else the nominal one
     const PathProjection pn = OnNominal(snap.ego.position);
-    const bool off_nominal = std::abs(pn.lateral) > kOffNominalM && !last_plan.empty();
+    const PathProjection pl =
+        last_plan.empty() ? PathProjection{} : last_plan.path.Project(snap.ego.position);
+    const bool off_nominal =
+        !last_plan.empty() && (std::abs(pn.lateral) > kOffNominalM ||
+                               std::abs(pl.lateral) + kNearerM < std::abs(pn.lateral));
     const Path& path = off_nominal ? last_plan.path : x.nominal_path();
-    const double s_ego = off_nominal ? path.Project(snap.ego.position).s : pn.s;
+    const double s_ego = off_nominal ? pl.s : pn.s;
     double hold;
     if (off_nominal) {
       const auto lanes = Sweep(path, 0.0);

@@ -216,5 +216,30 @@ TEST(IcmpSteps, RollingSafetyCallsAMismatchWhenTheVehicleWouldMeetTheEgoNotWhenI
   }
 }
 
+TEST(IcmpSteps, AStopPlannedBesideTheNominalPathStartsWhereTheCarIs) {
+  // GO before a vehicle 4.5 s from lane 0, 10 m short of the hold point at 5 m/s; some
+  // instants on, along the GO path (which leaves the nominal one in the box), a vehicle
+  // appears 1 s from lane 0 and the ego yields. The stop is planned along the path the car is
+  // on, so it starts at the car: planned along the nominal path it started up to 0.5 m beside
+  // it, and the controller steered the car across (a 0.53 m tracking error, tracking study)
+  const Scene s;
+  const PlanningSnapshot first = Approach(s, 10.0, 5.0, {{0, 4.5}});
+  int beside = 0;
+  for (double dt = 0.5; dt <= 3.0; dt += 0.1) {
+    IcmpPlanner planner(s.x, s.vehicle, s.controller, s.options, ConflictModels{});
+    const PlanResult go = planner.Plan(first);
+    ASSERT_EQ(go.decision, PlanDecision::kGo) << go.message;
+    PlanningSnapshot next = Later(s, first, go, dt, 0.0);
+    next.vehicles.push_back(testing::Arriving(s, next.t, 2, 0, 1.0));
+    const PlanResult r = planner.Plan(next);
+    const double off = std::abs(s.x.nominal_path().Project(next.ego.position).lateral);
+    if (r.decision != PlanDecision::kYield || r.trajectory.empty() || off < 0.05) continue;
+    ++beside;
+    EXPECT_LT(Distance(r.trajectory.points.front().position, next.ego.position), 0.05)
+        << "dt = " << dt << " s, " << off << " m beside the nominal path: " << r.message;
+  }
+  EXPECT_GT(beside, 0);
+}
+
 }  // namespace
 }  // namespace turnlab::planner
