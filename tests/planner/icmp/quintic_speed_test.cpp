@@ -303,6 +303,26 @@ TEST(QuinticSpeed, StopTooShortIsInfeasibleWithTheFailingBound) {
   EXPECT_EQ(standing.plan.At(3.0).v, 0.0);
 }
 
+// The ICMP's YIELD approach (design.md, step 10): from 8 m/s down to the roll speed of 3.5 m/s
+// exactly at 20 m, within every bound and without dipping below it; a slow-down too short for
+// the comfortable deceleration is infeasible; a negative end speed is invalid input.
+TEST(QuinticSpeed, ComfortableArrivalEndsAtItsSpeedAtTheStation) {
+  const SpeedLimits lim;
+  const SpeedPlanResult r = PlanComfortableArrival(8.0, 0.0, 20.0, 3.5, CurvatureTable{}, lim);
+  ASSERT_EQ(r.status, SpeedStatus::kOk) << r.message;
+  const Quintic& q = r.plan.pieces[0];
+  EXPECT_NEAR(q.Position(q.duration), 20.0, 1e-9);
+  EXPECT_NEAR(q.Speed(q.duration), 3.5, 1e-9);
+  EXPECT_NEAR(q.Accel(q.duration), 0.0, 1e-9);
+  SpeedProblem p;
+  EXPECT_LE(DenseViolation(q, p, lim), 1e-7);
+  for (double t = 0.0; t <= q.duration; t += 0.05) EXPECT_GE(q.Speed(t), 3.5 - 1e-6) << t;
+  EXPECT_EQ(PlanComfortableArrival(15.0, 0.0, 5.0, 3.5, CurvatureTable{}, lim).status,
+            SpeedStatus::kInfeasible);
+  EXPECT_EQ(PlanComfortableArrival(8.0, 0.0, 20.0, -1.0, CurvatureTable{}, lim).status,
+            SpeedStatus::kInvalidInput);
+}
+
 TEST(QuinticSpeed, TrajectorySamplesTheProfileAlongThePath) {
   const Path path = Path::FromPolyline({{0.0, 0.0}, {10.0, 0.0}, {10.0, 30.0}});
   const SpeedProblem p = Typical();
