@@ -6,8 +6,9 @@
 # 19 from the vehicles that matter once its rear was past lane 2's nominal conflict zone, but
 # the ego, off the nominal path, crosses lane 2 further along, where the vehicle still was.
 # Fixed in the ICMP: off the nominal path, a lane's zone ends where the ego's own path leaves
-# the lane (planner/icmp/icmp_planner.cpp, SelectVehicles). It now crosses at 45.8 s with PET
-# 1.18 s.
+# the lane (planner/icmp/icmp_planner.cpp, SelectVehicles). It then crossed at 45.8 s with PET
+# 1.18 s (f3cc11c). Since the stop runs along the ego's own path (0130a3d) the run no longer
+# reaches that state: 25.3 s, PET 1.51 s, with or without the fix (docs/reliability.md).
 # expect: completed
 # expect PET >= 1.0
 name: far_lane_heavy-553-stop

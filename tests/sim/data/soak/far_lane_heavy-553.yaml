@@ -7,7 +7,8 @@
 # stands where it is asked to stop stands (planner/icmp/icmp_planner.cpp, StopWithin). It now
 # crossed at 45.1 s, but with PET 0.88 s to vehicle 19, which had just passed through lane 2
 # when the standing ego set off behind it; that run is far_lane_heavy-553-stop.yaml. Since the
-# rolling approach while yielding (0dd5d36) this one crosses at 28.7 s with PET 1.51 s.
+# rolling approach while yielding (0dd5d36) this one crossed at 28.7 s with PET 1.51 s, and
+# since the stop along the ego's own path (0130a3d) at 41.7 s with PET 1.17 s.
 # expect: completed
 # expect PET >= 1.0
 name: far_lane_heavy-553
