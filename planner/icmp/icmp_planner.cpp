@@ -255,6 +255,17 @@ struct IcmpPlanner::Impl {
     return false;
   }
 
+  // sum of |heading change| along `path` [rad]
+  static double TotalTurning(const Path& path) {
+    const std::vector<PathPoint>& pts = path.points();
+    double sum = 0.0;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      sum += std::abs(AngleDiff(pts[i].heading, pts[i - 1].heading));
+    }
+    return sum;
+  }
+  static constexpr double kMaxTurningRad = 2.6;  // 150 degrees: a quarter turn and corrections
+
   // the path from the ego through P_c to D and on along the exit lane
   struct BuiltPath {
     Path path;
@@ -316,6 +327,19 @@ struct IcmpPlanner::Impl {
                      kNaN,
                      kNaN,
                      std::string(ToString(r.status)) + " " + r.message};
+      return b;
+    }
+    // a left turn turns by about a quarter turn; a path that turns by more than kMaxTurningRad
+    // in all is a loop, within kappa_max but out of the intersection (the soak's
+    // middle_lane_heavy-1316 drove 20 m up the oncoming lanes along one)
+    if (const double turning = TotalTurning(r.path); turning > kMaxTurningRad) {
+      b.rejection = {PlanStep::kPath,
+                     RejectReason::kPathFailed,
+                     0,
+                     -1,
+                     kNaN,
+                     kNaN,
+                     "loop: the path turns by " + FormatFixed(turning, 2) + " rad in all"};
       return b;
     }
     b.path = lead;
