@@ -273,16 +273,24 @@ TEST(QuinticSpeed, ExitSpeedHonoursTheLateralLimit) {
   EXPECT_EQ(slow.check.worst, SpeedConstraint::kStopDistance);
 }
 
+// `r` is one quintic within every bound that ends at station s with speed v and no acceleration.
+void ExpectOneQuinticEndingAt(const SpeedPlanResult& r, double s, double v,
+                              const SpeedLimits& lim) {
+  ASSERT_EQ(r.status, SpeedStatus::kOk) << r.message;
+  ASSERT_EQ(r.plan.pieces.size(), 1u);
+  const Quintic& q = r.plan.pieces[0];
+  EXPECT_NEAR(q.Position(q.duration), s, 1e-9);
+  EXPECT_NEAR(q.Speed(q.duration), v, 1e-9);
+  EXPECT_NEAR(q.Accel(q.duration), 0.0, 1e-9);
+  EXPECT_LE(DenseViolation(q, SpeedProblem{}, lim), 1e-7);
+}
+
 TEST(QuinticSpeed, ComfortableStopEndsAtTheHoldStation) {
   const SpeedLimits lim;
   const SpeedPlanResult r = PlanComfortableStop(8.0, 0.0, 30.0, CurvatureTable{}, lim);
-  ASSERT_EQ(r.status, SpeedStatus::kOk) << r.message;
+  ExpectOneQuinticEndingAt(r, 30.0, 0.0, lim);
+  ASSERT_FALSE(r.plan.pieces.empty());
   const Quintic& q = r.plan.pieces[0];
-  EXPECT_NEAR(q.Position(q.duration), 30.0, 1e-9);
-  EXPECT_NEAR(q.Speed(q.duration), 0.0, 1e-9);
-  EXPECT_NEAR(q.Accel(q.duration), 0.0, 1e-9);
-  SpeedProblem p;
-  EXPECT_LE(DenseViolation(q, p, lim), 1e-7);
   const MotionSample later = r.plan.At(q.duration + 5.0);  // stands afterwards
   EXPECT_NEAR(later.s, 30.0, 1e-9);
   EXPECT_NEAR(later.v, 0.0, 1e-9);
@@ -309,13 +317,9 @@ TEST(QuinticSpeed, StopTooShortIsInfeasibleWithTheFailingBound) {
 TEST(QuinticSpeed, ComfortableArrivalEndsAtItsSpeedAtTheStation) {
   const SpeedLimits lim;
   const SpeedPlanResult r = PlanComfortableArrival(8.0, 0.0, 20.0, 3.5, CurvatureTable{}, lim);
-  ASSERT_EQ(r.status, SpeedStatus::kOk) << r.message;
+  ExpectOneQuinticEndingAt(r, 20.0, 3.5, lim);
+  ASSERT_FALSE(r.plan.pieces.empty());
   const Quintic& q = r.plan.pieces[0];
-  EXPECT_NEAR(q.Position(q.duration), 20.0, 1e-9);
-  EXPECT_NEAR(q.Speed(q.duration), 3.5, 1e-9);
-  EXPECT_NEAR(q.Accel(q.duration), 0.0, 1e-9);
-  SpeedProblem p;
-  EXPECT_LE(DenseViolation(q, p, lim), 1e-7);
   for (double t = 0.0; t <= q.duration; t += 0.05) EXPECT_GE(q.Speed(t), 3.5 - 1e-6) << t;
   EXPECT_EQ(PlanComfortableArrival(15.0, 0.0, 5.0, 3.5, CurvatureTable{}, lim).status,
             SpeedStatus::kInfeasible);
